@@ -1,0 +1,195 @@
+"""The ``atvsim`` command line.
+
+Every command reports bad input as one line on stderr and exits with status 2;
+outputs are written atomically and existing files are kept unless ``--force``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+import numpy as np
+
+from . import __version__
+from .errors import ConfigError
+
+__all__ = ["main"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line (no usage dump) and exit 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _alpha_grid(text: str) -> np.ndarray:
+    parts = text.split(":")
+    try:
+        if len(parts) == 1:
+            return np.array([float(parts[0])])
+        if len(parts) == 3:
+            start, stop, n = float(parts[0]), float(parts[1]), parts[2]
+            count = int(n)
+            if count < 1 or count > 1_000_000:
+                raise ConfigError(f"--alpha {text!r}: N = {count} must be from 1 to 1000000")
+            return np.linspace(start, stop, count)
+    except ValueError:
+        pass
+    raise ConfigError(f"--alpha {text!r}: expected START:STOP:N (rad, rad, count) or one angle in rad")
+
+
+def _vehicle(name: str) -> Any:
+    from .vehicle import load_vehicle
+
+    return load_vehicle(name)
+
+
+def _speed_value(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise ConfigError(f"--speed {text!r}: expected a number in m/s") from None
+    if not math.isfinite(value) or value < 0:
+        raise ConfigError(f"--speed {text!r}: must be a finite speed >= 0 m/s")
+    return value
+
+
+def _cmd_kinematics(args: argparse.Namespace) -> int:
+    from .kinematics import kinematics_table
+
+    veh = _vehicle(args.vehicle)
+    table = kinematics_table(veh, _alpha_grid(args.alpha), _speed_value(args.speed))
+    if args.format == "json":
+        records = [{k: float(val) for k, val in row.items()} for row in table.to_dict(orient="records")]
+        sys.stdout.write(json.dumps(records, indent=1) + "\n")
+    else:
+        sys.stdout.write(table.to_csv(index=False, float_format="%.10g"))
+    return 0
+
+
+def _cmd_path(args: argparse.Namespace) -> int:
+    from .io import check_writable
+    from .path import simulate_path
+    from .profiles import parse_profile
+
+    veh = _vehicle(args.vehicle)
+    check_writable(args.out, force=args.force)
+    if args.plot:
+        check_writable(args.plot, force=args.force)
+    steer = parse_profile(args.steer, name="--steer")
+    speed = parse_profile(args.speed, name="--speed")
+    res = simulate_path(veh, steer, speed, args.t_end, dt=args.dt)
+    res.to_csv(args.out, force=args.force)
+    print(f"wrote {args.out} ({res.time.size} rows)", file=sys.stderr)
+    if args.plot:
+        _save_plot(res, args.plot, args.force)
+        print(f"wrote {args.plot}", file=sys.stderr)
+    return 0
+
+
+def _save_plot(res: Any, path: str, force: bool) -> None:
+    import io as _io
+
+    from .io import atomic_write
+    from .plot import new_figure
+
+    fig, ax = new_figure()
+    res.plot(ax=ax)
+    ax.set_title(f"{res.vehicle.name or 'vehicle'}: steer {res.steer.spec()}, speed {res.speed.spec()}",
+                 fontsize="small")
+    buf = _io.BytesIO()
+    fig.savefig(buf, format="png", dpi=200)
+    atomic_write(path, lambda fh: fh.write(buf.getvalue()), force=force)
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from .paper.figures import FIGURES, reproduce
+
+    which = list(FIGURES) if args.figure == "all" else [args.figure]
+    veh = _vehicle(args.vehicle) if args.vehicle else None
+    files = reproduce(args.out, which, vehicle=veh, force=args.force)
+    for f in files:
+        print(f"wrote {f}", file=sys.stderr)
+    return 0
+
+
+def _cmd_presets(args: argparse.Namespace) -> int:
+    from .vehicle import list_presets, preset
+
+    if args.show:
+        sys.stdout.write(preset(args.show).to_toml())
+        return 0
+    for name in list_presets():
+        print(f"{name}\t{preset(name).source}")
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="atvsim", description="Kinematics and dynamics of articulated tracked vehicles.")
+    p.add_argument("--version", action="version", version=f"atvsim {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    k = sub.add_parser("kinematics", help="steady no-slip radii and track speeds vs articulation angle (CSV)",
+                       description="Steady no-slip turning: R1, R2, R1/R2 and the four track speeds. "
+                       "Paper naming: v11 front inside, v12 front outside, v21 rear inside, v22 rear outside; "
+                       "the inside track is the left one for alpha >= 0 and the right one for alpha < 0. "
+                       "Radii are magnitudes, inf at alpha = 0.")
+    k.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
+    k.add_argument("--alpha", required=True, help="START:STOP:N in rad, or one angle")
+    k.add_argument("--speed", default="1.0", help="front CG speed, m/s (default 1)")
+    k.add_argument("--format", choices=("csv", "json"), default="csv")
+    k.set_defaults(func=_cmd_kinematics)
+
+    pa = sub.add_parser("path", help="kinematic (no-slip) trajectory under a steering profile",
+                        description="Integrate the no-slip path. Profiles: constant:LEVEL (or a number), "
+                        "ramp:START:STOP:DURATION[:T0], step:TIME:BEFORE:AFTER, "
+                        "sine:AMPLITUDE:PERIOD[:OFFSET[:PHASE]], table:FILE.csv.")
+    pa.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
+    pa.add_argument("--steer", required=True, help="articulation angle profile, rad")
+    pa.add_argument("--speed", default="1.0", help="front CG speed profile, m/s (default 1)")
+    pa.add_argument("--t-end", type=float, required=True, help="end time, s")
+    pa.add_argument("--dt", type=float, default=0.01, help="output interval, s (default 0.01)")
+    pa.add_argument("--out", required=True, help="CSV file to write")
+    pa.add_argument("--plot", help="PNG file to write")
+    pa.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    pa.set_defaults(func=_cmd_path)
+
+    r = sub.add_parser("reproduce", help="reproduce the paper's figures (PNG, CSV, REPORT.md)")
+    r.add_argument("figure", nargs="?", default="all", choices=("fig5", "fig6", "fig7", "all"))
+    r.add_argument("--out", required=True, help="output folder")
+    r.add_argument("--vehicle", help="preset name or TOML file (default paper-fig5)")
+    r.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    r.set_defaults(func=_cmd_reproduce)
+
+    ps = sub.add_parser("presets", help="list the shipped vehicle presets")
+    ps.add_argument("--show", metavar="NAME", help="print one preset as TOML")
+    ps.set_defaults(func=_cmd_presets)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status (0 ok, 2 bad input, 1 other failure)."""
+    parser = _parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except ConfigError as exc:
+        print(f"atvsim {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"atvsim {args.command}: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
+              file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"atvsim {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

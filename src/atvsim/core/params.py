@@ -1,0 +1,31 @@
+"""Named positions in the flat vehicle parameter array (SI units).
+
+The outer layer (:meth:`atvsim.vehicle.Vehicle.to_array`) packs a vehicle into
+a float64 array; the core reads it through these names, never through bare
+indices.
+"""
+
+from __future__ import annotations
+
+# front unit (1)
+M1 = 0  #: mass of the front unit, kg
+I1Z = 1  #: yaw moment of inertia of the front unit about its CG, kg m^2
+L1H = 2  #: distance front CG -> articulation joint, m
+L1 = 3  #: track ground-contact length of the front unit, m
+H1C = 4  #: CG height of the front unit, m
+N1 = 5  #: road wheels per side on the front unit (stored as float)
+# rear unit (2)
+M2 = 6  #: mass of the rear unit, kg
+I2Z = 7  #: yaw moment of inertia of the rear unit about its CG, kg m^2
+L2H = 8  #: distance rear CG -> articulation joint, m
+L2 = 9  #: track ground-contact length of the rear unit, m
+H2C = 10  #: CG height of the rear unit, m
+N2 = 11  #: road wheels per side on the rear unit (stored as float)
+# shared
+B = 12  #: track gauge (distance between track centre lines), m
+HH = 13  #: height of the articulation joint, m
+
+VEHICLE_SIZE = 14  #: length of the flat vehicle parameter array
+
+#: offset between the front-unit and the rear-unit blocks
+UNIT_STRIDE = M2 - M1

@@ -1,0 +1,235 @@
+"""Reproduce the seed paper's Figs. 5-7 (steady radii, track speeds, Fig. 7 paths).
+
+``reproduce(out_dir)`` writes ``fig5.png/.csv``, ``fig6.png/.csv``,
+``fig7.png/.csv`` and ``REPORT.md`` (parameters, spot values and every
+discrepancy with the printed paper).
+"""
+
+from __future__ import annotations
+
+import io as _io
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..errors import ConfigError
+from ..io import atomic_write, check_writable, write_text_atomic
+from ..kinematics import kinematics_table
+from ..path import simulate_path
+from ..plot import new_figure
+from ..profiles import Ramp
+from ..vehicle import Vehicle, preset
+from .discrepancies import as_markdown
+
+__all__ = ["FIGURES", "fig5_data", "fig6_data", "fig7_data", "reproduce", "DEFAULT_VEHICLE"]
+
+#: The vehicle used by default: Table I with L2H = 0.6 m (see REPORT.md).
+DEFAULT_VEHICLE = "paper-fig5"
+#: Fig. 7 ramp: alpha from pi/12 to pi/4 in T_alpha, 50 s simulated (paper Sec. IV).
+FIG7_T_ALPHA = (1.0, 5.0, 10.0, 20.0, 30.0)
+FIG7_ALPHA = (np.pi / 12, np.pi / 4)
+FIG7_T_END = 50.0
+#: Front CG speed of Figs. 6 and 7, m/s (Sec. IV: v = 1 m/s).
+PAPER_SPEED = 1.0
+DPI = 200
+
+
+def fig5_data(vehicle: Vehicle, n: int = 161) -> pd.DataFrame:
+    """Steady no-slip radii R1, R2 and R1/R2 over alpha in [0, 0.8] rad (Fig. 5)."""
+    return kinematics_table(vehicle, np.linspace(0.0, 0.8, n), PAPER_SPEED)[
+        ["alpha_rad", "R1_m", "R2_m", "R1_over_R2"]
+    ]
+
+
+def fig6_data(vehicle: Vehicle, n: int = 161, speed: float = PAPER_SPEED) -> pd.DataFrame:
+    """No-slip belt speeds of the four tracks over alpha in [0, pi/4] at 1 m/s (Fig. 6)."""
+    return kinematics_table(vehicle, np.linspace(0.0, np.pi / 4, n), speed)[
+        ["alpha_rad", "v11_m_s", "v12_m_s", "v21_m_s", "v22_m_s"]
+    ]
+
+
+def fig7_data(
+    vehicle: Vehicle,
+    t_alpha: Sequence[float] = FIG7_T_ALPHA,
+    *,
+    dt: float = 0.05,
+    speed: float = PAPER_SPEED,
+) -> pd.DataFrame:
+    """Front CG paths under the Fig. 7 ramp, one block of rows per T_alpha (long format)."""
+    frames = []
+    for T in t_alpha:
+        res = simulate_path(vehicle, Ramp(start=FIG7_ALPHA[0], stop=FIG7_ALPHA[1], duration=T),
+                            speed, FIG7_T_END, dt=dt)
+        df = res.to_pandas()[["t_s", "x1_m", "y1_m", "theta1_rad", "alpha_rad", "x2_m", "y2_m"]]
+        df.insert(0, "T_alpha_s", float(T))
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)
+
+
+def _plot5(df: pd.DataFrame, vehicle: Vehicle) -> Any:
+    fig, axes = new_figure(1, 3, figsize=(12, 3.6))
+    spec = [("R1_m", r"$R_1$ / m", "(a) $R_1$ vs. $\\alpha$"),
+            ("R2_m", r"$R_2$ / m", "(b) $R_2$ vs. $\\alpha$"),
+            ("R1_over_R2", r"$R_1/R_2$", "(c) $R_1/R_2$ vs. $\\alpha$")]
+    for ax, (col, ylabel, title) in zip(axes, spec):
+        ax.plot(df["alpha_rad"], df[col], label=vehicle.name or "vehicle")
+        ax.set_xlabel(r"steering angle $\alpha$ / rad")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize="medium")
+        ax.set_xlim(0, 0.8)
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize="small")
+    axes[0].set_ylim(0, 12)
+    axes[1].set_ylim(0, 12)
+    axes[2].set_ylim(1.0, max(1.03, float(df["R1_over_R2"].max()) * 1.002))
+    fig.suptitle(f"Fig. 5: steady turning radii (L1H = {vehicle.L1H:g} m, L2H = {vehicle.L2H:g} m)")
+    return fig
+
+
+def _plot6(df: pd.DataFrame, vehicle: Vehicle) -> Any:
+    fig, axes = new_figure(2, 2, figsize=(9, 6.4))
+    spec = [("v11_m_s", "(a) front inside track $v_{11}$"), ("v12_m_s", "(b) front outside track $v_{12}$"),
+            ("v21_m_s", "(c) rear inside track $v_{21}$"), ("v22_m_s", "(d) rear outside track $v_{22}$")]
+    for ax, (col, title) in zip(axes.ravel(), spec):
+        ax.plot(df["alpha_rad"], df[col], label=vehicle.name or "vehicle")
+        ax.set_xlabel(r"steering angle $\alpha$ / rad")
+        ax.set_ylabel(f"${col.split('_')[0][0]}_{{{col.split('_')[0][1:]}}}$ / (m/s)")
+        ax.set_title(title, fontsize="medium")
+        ax.set_xlim(0, np.pi / 4)
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize="small")
+    fig.suptitle(f"Fig. 6: no-slip track speeds at v = {PAPER_SPEED:g} m/s")
+    return fig
+
+
+def _plot7(df: pd.DataFrame, vehicle: Vehicle) -> Any:
+    fig, ax = new_figure(1, 1, figsize=(6.4, 6.0))
+    for T, block in df.groupby("T_alpha_s", sort=True):
+        ax.plot(block["x1_m"], block["y1_m"], label=rf"$T_\alpha$ = {T:g} s")
+    ax.set_xlabel("x / m")
+    ax.set_ylabel("y / m")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize="small", title=r"$\alpha$: $\pi/12 \to \pi/4$")
+    ax.set_title(f"Fig. 7: front CG paths, {FIG7_T_END:g} s at {PAPER_SPEED:g} m/s", fontsize="medium")
+    return fig
+
+
+FIGURES: dict[str, tuple[Callable[[Vehicle], pd.DataFrame], Callable[[pd.DataFrame, Vehicle], Any]]] = {
+    "fig5": (fig5_data, _plot5),
+    "fig6": (fig6_data, _plot6),
+    "fig7": (fig7_data, _plot7),
+}
+
+
+def _save_png(fig: Any, path: Path, force: bool) -> None:
+    buf = _io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI)
+    data = buf.getvalue()
+    atomic_write(path, lambda fh: fh.write(data), force=force)
+
+
+def _save_csv(df: pd.DataFrame, path: Path, force: bool) -> None:
+    text = df.to_csv(index=False, float_format="%.10g")
+    write_text_atomic(path, text, force=force)
+
+
+def _spot_values(vehicle: Vehicle) -> str:
+    tab = kinematics_table(vehicle, [0.1, 0.4, 0.8], PAPER_SPEED)
+    lines = ["| alpha / rad | R1 / m | R2 / m | R1/R2 | v11 | v12 | v21 | v22 (m/s) |", "|---|---|---|---|---|---|---|---|"]
+    for _, r in tab.iterrows():
+        lines.append(
+            f"| {r.alpha_rad:.1f} | {r.R1_m:.3f} | {r.R2_m:.3f} | {r.R1_over_R2:.4f} | "
+            f"{r.v11_m_s:.4f} | {r.v12_m_s:.4f} | {r.v21_m_s:.4f} | {r.v22_m_s:.4f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def report_markdown(vehicle: Vehicle, written: Sequence[str]) -> str:
+    """The text of REPORT.md for a reproduction with ``vehicle``."""
+    sym = vehicle.symbols()
+    units = {"m1": "kg", "m2": "kg", "I1z": "kg m^2", "I2z": "kg m^2", "n1": "-", "n2": "-"}
+    prows = "\n".join(f"| {k} | {val:.6g} | {units.get(k, 'm')} |" for k, val in sym.items())
+    return f"""# atvsim reproduction of the seed paper's Figs. 5-7
+
+Vehicle: `{vehicle.name}`. Source: {vehicle.source}.
+{vehicle.notes}
+
+Figures written: {', '.join(written)}.
+
+## Parameters used
+
+| symbol | value | unit |
+|---|---|---|
+{prows}
+
+Fig. 5: steady turning without slip, alpha from 0 to 0.8 rad (radii are infinite at 0).
+Fig. 6: belt speeds that roll each track without slip, front CG speed {PAPER_SPEED:g} m/s,
+alpha from 0 to pi/4; 1 = front / inside, 2 = rear / outside (inside = left for alpha > 0).
+Fig. 7: no-slip kinematic path, alpha ramps linearly from pi/12 to pi/4 in
+T_alpha = {', '.join(f'{t:g}' for t in FIG7_T_ALPHA)} s and then holds; {FIG7_T_END:g} s simulated at
+{PAPER_SPEED:g} m/s.
+
+## Spot values (closed form; compare with the printed figures)
+
+{_spot_values(vehicle)}
+Read off the printed Fig. 5: R1(0.1 rad) is about 11 m and R1/R2 reaches about 1.03 at 0.8 rad.
+
+## Discrepancies with the printed paper
+
+{as_markdown()}"""
+
+
+def reproduce(
+    out_dir: str | os.PathLike[str],
+    which: Sequence[str] = ("fig5", "fig6", "fig7"),
+    *,
+    vehicle: Vehicle | None = None,
+    force: bool = True,
+) -> list[Path]:
+    """Write PNG and CSV for each requested figure, and REPORT.md, into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : path-like
+        Output folder (created if missing).
+    which : sequence of str, optional
+        Any of ``fig5``, ``fig6``, ``fig7``.
+    vehicle : Vehicle, optional
+        Defaults to the preset ``paper-fig5``.
+    force : bool, optional
+        Overwrite existing files (default True); with False an existing file is refused.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    veh = vehicle if vehicle is not None else preset(DEFAULT_VEHICLE)
+    for name in which:
+        if name not in FIGURES:
+            raise ConfigError(f"figure {name!r}: unknown; choose from {', '.join(FIGURES)} or all")
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {str(out)!r}: exists and is not a directory")
+    targets = [out / f"{n}.{ext}" for n in which for ext in ("csv", "png")] + [out / "REPORT.md"]
+    if not force:
+        for t in targets:  # refuse before writing anything, so no run is left half-done
+            check_writable(t, force=False)
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    for name in which:
+        data_fn, plot_fn = FIGURES[name]
+        df = data_fn(veh)
+        _save_csv(df, out / f"{name}.csv", force)
+        fig = plot_fn(df, veh)
+        _save_png(fig, out / f"{name}.png", force)
+        written += [out / f"{name}.csv", out / f"{name}.png"]
+    report = out / "REPORT.md"
+    write_text_atomic(report, report_markdown(veh, list(which)), force=force)
+    written.append(report)
+    return written

@@ -1,0 +1,452 @@
+"""Time profiles for inputs: articulation angle alpha(t), speed v(t), ...
+
+Every profile is a small frozen, keyword-only dataclass with vectorised
+``value(t)``, ``rate(t)`` and ``acceleration(t)`` and the ``breakpoints`` at
+which its derivative is discontinuous (integrators stop there). A jump in the
+value itself (a :class:`Step`, or a repeated time in a :class:`Table`) is
+reported by :meth:`Profile.jumps`.
+
+``parse_profile`` reads the compact command-line form, e.g.
+``ramp:0.2618:0.7854:10`` or ``table:steer.csv``.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import _validate as v
+from .errors import ConfigError
+
+__all__ = [
+    "Profile",
+    "Constant",
+    "Ramp",
+    "Step",
+    "Sine",
+    "Table",
+    "parse_profile",
+    "profile_from_dict",
+    "check_range",
+]
+
+
+class Profile:
+    """Base class of the input profiles (see the module docstring)."""
+
+    def value(self, t: Any) -> Any:  # pragma: no cover - interface
+        """Value at time ``t`` (s); right-continuous at jumps."""
+        raise NotImplementedError
+
+    def rate(self, t: Any) -> Any:  # pragma: no cover - interface
+        """First time derivative at ``t`` (one-sided, from the right at breakpoints)."""
+        raise NotImplementedError
+
+    def acceleration(self, t: Any) -> Any:
+        """Second time derivative at ``t`` (zero for piecewise-linear profiles)."""
+        return np.zeros_like(np.asarray(t, dtype=float))[()]
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """Times (s) where the profile or its rate is discontinuous."""
+        return ()
+
+    def jumps(self) -> list[tuple[float, float, float]]:
+        """Discontinuities of the value: ``(time, value_before, value_after)``."""
+        return []
+
+    def bounds(self) -> tuple[float, float]:
+        """Smallest and largest value the profile takes."""
+        raise NotImplementedError  # pragma: no cover - interface
+
+    def spec(self) -> str:
+        """The compact command-line form of this profile (see :func:`parse_profile`)."""
+        raise NotImplementedError  # pragma: no cover - interface
+
+
+@dataclass(frozen=True, kw_only=True)
+class _PiecewiseLinear(Profile):
+    """Piecewise-linear through knots; held constant before the first and after the last."""
+
+    times: tuple[float, ...] = field(default=())
+    values: tuple[float, ...] = field(default=())
+
+    def _knots(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.asarray(self.times, dtype=float), np.asarray(self.values, dtype=float)
+
+    def _segment(self, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        tk, vk = self._knots()
+        t = np.asarray(t, dtype=float)
+        i = np.searchsorted(tk, t, side="right") - 1
+        inside = (i >= 0) & (i < len(tk) - 1)
+        ii = np.clip(i, 0, max(len(tk) - 2, 0))
+        if len(tk) >= 2:
+            dt = tk[ii + 1] - tk[ii]
+            slope = np.where(dt > 0, (vk[ii + 1] - vk[ii]) / np.where(dt > 0, dt, 1.0), 0.0)
+        else:
+            slope = np.zeros_like(t)
+        return t, i, inside, slope
+
+    def value(self, t: Any) -> Any:
+        tk, vk = self._knots()
+        tt, i, inside, slope = self._segment(t)
+        ii = np.clip(i, 0, len(tk) - 1)
+        base = np.where(i < 0, vk[0], vk[ii])
+        out = np.where(inside, vk[np.clip(i, 0, len(tk) - 1)] + slope * (tt - tk[ii]), base)
+        return out[()] if out.ndim == 0 else out
+
+    def rate(self, t: Any) -> Any:
+        _, _, inside, slope = self._segment(t)
+        out = np.where(inside, slope, 0.0)
+        return out[()] if out.ndim == 0 else out
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(sorted(set(float(x) for x in self.times)))
+
+    def jumps(self) -> list[tuple[float, float, float]]:
+        out = []
+        for k in range(len(self.times) - 1):
+            if self.times[k] == self.times[k + 1] and self.values[k] != self.values[k + 1]:
+                out.append((float(self.times[k]), float(self.values[k]), float(self.values[k + 1])))
+        return out
+
+    def bounds(self) -> tuple[float, float]:
+        return float(min(self.values)), float(max(self.values))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Constant(_PiecewiseLinear):
+    """A constant value.
+
+    Parameters
+    ----------
+    level : float
+        The value (rad for alpha, m/s for a speed, ...).
+    """
+
+    level: float = 0.0
+
+    def __post_init__(self) -> None:
+        lv = v.real("constant.level", self.level)
+        object.__setattr__(self, "level", lv)
+        object.__setattr__(self, "times", (0.0,))
+        object.__setattr__(self, "values", (lv,))
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        return ()
+
+    def spec(self) -> str:
+        return f"constant:{self.level!r}"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Ramp(_PiecewiseLinear):
+    """Linear ramp from ``start`` to ``stop`` over ``duration`` s, then hold (Fig. 7).
+
+    Parameters
+    ----------
+    start, stop : float
+        Values before ``t0`` and after ``t0 + duration``.
+    duration : float
+        Ramp time T_alpha, s; > 0.
+    t0 : float, optional
+        Start time of the ramp, s; >= 0 (default 0).
+    """
+
+    start: float = 0.0
+    stop: float = 0.0
+    duration: float = 1.0
+    t0: float = 0.0
+
+    def __post_init__(self) -> None:
+        start = v.real("ramp.start", self.start)
+        stop = v.real("ramp.stop", self.stop)
+        dur = v.real("ramp.duration", self.duration, gt=0, unit="s")
+        t0 = v.real("ramp.t0", self.t0, ge=0, unit="s")
+        for name, val in (("start", start), ("stop", stop), ("duration", dur), ("t0", t0)):
+            object.__setattr__(self, name, val)
+        object.__setattr__(self, "times", (t0, t0 + dur))
+        object.__setattr__(self, "values", (start, stop))
+
+    def spec(self) -> str:
+        s = f"ramp:{self.start!r}:{self.stop!r}:{self.duration!r}"
+        return s + (f":{self.t0!r}" if self.t0 else "")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Step(_PiecewiseLinear):
+    """A step from ``before`` to ``after`` at ``time`` s (an instantaneous jump).
+
+    Parameters
+    ----------
+    time : float
+        Step time, s; >= 0.
+    before, after : float
+        Values before and from the step on.
+    """
+
+    time: float = 0.0
+    before: float = 0.0
+    after: float = 0.0
+
+    def __post_init__(self) -> None:
+        t = v.real("step.time", self.time, ge=0, unit="s")
+        b = v.real("step.before", self.before)
+        a = v.real("step.after", self.after)
+        for name, val in (("time", t), ("before", b), ("after", a)):
+            object.__setattr__(self, name, val)
+        object.__setattr__(self, "times", (t, t))
+        object.__setattr__(self, "values", (b, a))
+
+    def spec(self) -> str:
+        return f"step:{self.time!r}:{self.before!r}:{self.after!r}"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Sine(Profile):
+    """``offset + amplitude * sin(2 pi t / period + phase)``.
+
+    Parameters
+    ----------
+    amplitude : float
+        Amplitude (same unit as the value).
+    period : float
+        Period, s; > 0.
+    offset : float, optional
+        Mean value (default 0).
+    phase : float, optional
+        Phase, rad (default 0).
+    """
+
+    amplitude: float = 0.0
+    period: float = 1.0
+    offset: float = 0.0
+    phase: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "amplitude", v.real("sine.amplitude", self.amplitude))
+        object.__setattr__(self, "period", v.real("sine.period", self.period, gt=0, unit="s"))
+        object.__setattr__(self, "offset", v.real("sine.offset", self.offset))
+        object.__setattr__(self, "phase", v.real("sine.phase", self.phase, unit="rad"))
+
+    def _arg(self, t: Any) -> Any:
+        return 2 * np.pi * np.asarray(t, dtype=float) / self.period + self.phase
+
+    def value(self, t: Any) -> Any:
+        return self.offset + self.amplitude * np.sin(self._arg(t))
+
+    def rate(self, t: Any) -> Any:
+        return self.amplitude * (2 * np.pi / self.period) * np.cos(self._arg(t))
+
+    def acceleration(self, t: Any) -> Any:
+        return -self.amplitude * (2 * np.pi / self.period) ** 2 * np.sin(self._arg(t))
+
+    def bounds(self) -> tuple[float, float]:
+        a = abs(self.amplitude)
+        return self.offset - a, self.offset + a
+
+    def spec(self) -> str:
+        s = f"sine:{self.amplitude!r}:{self.period!r}:{self.offset!r}"
+        return s + (f":{self.phase!r}" if self.phase else "")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Table(_PiecewiseLinear):
+    """Piecewise-linear through ``(times, values)``; constant outside.
+
+    Times must not decrease; a time repeated once makes a jump. Read from a
+    CSV file with :meth:`from_csv`.
+    """
+
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        where = f"table {self.source!r}" if self.source else "table"
+        tk = tuple(v.real(f"{where} time[{k}]", x, ge=0, unit="s") for k, x in enumerate(self.times))
+        vk = tuple(v.real(f"{where} value[{k}]", x) for k, x in enumerate(self.values))
+        if len(tk) == 0:
+            raise ConfigError(f"{where}: no rows; give at least one (time, value) pair")
+        if len(tk) != len(vk):
+            raise ConfigError(f"{where}: {len(tk)} times but {len(vk)} values")
+        for k in range(len(tk) - 1):
+            if tk[k + 1] < tk[k]:
+                raise ConfigError(
+                    f"{where}: time[{k + 1}] = {tk[k + 1]!r} is before time[{k}] = {tk[k]!r}; "
+                    "times must not decrease"
+                )
+            if k + 2 < len(tk) and tk[k] == tk[k + 1] == tk[k + 2]:
+                raise ConfigError(f"{where}: time {tk[k]!r} appears more than twice")
+        object.__setattr__(self, "times", tk)
+        object.__setattr__(self, "values", vk)
+
+    @classmethod
+    def from_csv(cls, path: str | os.PathLike[str]) -> Table:
+        """Read a two-column CSV (time in s, value), with or without a header row.
+
+        Parameters
+        ----------
+        path : path-like
+            The file; lines starting with ``#`` are comments.
+        """
+        p = Path(path)
+        try:
+            text = p.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise ConfigError(f"{str(p)!r}: no such file") from None
+        except UnicodeDecodeError:
+            raise ConfigError(f"{str(p)!r}: not valid UTF-8") from None
+        except OSError as exc:
+            raise ConfigError(f"{str(p)!r}: cannot be read ({exc.strerror})") from None
+        times: list[float] = []
+        values: list[float] = []
+        for lineno, line in enumerate(text.splitlines(), start=1):
+            s = line.strip()
+            if not s or s.startswith("#"):
+                continue
+            cells = [c.strip() for c in s.split(",")]
+            if len(cells) != 2:
+                raise ConfigError(f"{str(p)!r} line {lineno}: expected 2 columns (time, value), got {len(cells)}")
+            try:
+                t, val = float(cells[0]), float(cells[1])
+            except ValueError:
+                if not times and lineno == _first_data_line(text):
+                    continue  # header row
+                raise ConfigError(f"{str(p)!r} line {lineno}: {s!r} is not two numbers") from None
+            times.append(t)
+            values.append(val)
+        return cls(times=tuple(times), values=tuple(values), source=str(p))
+
+    def spec(self) -> str:
+        return f"table:{self.source}" if self.source else "table"
+
+
+def _first_data_line(text: str) -> int:
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        s = line.strip()
+        if s and not s.startswith("#"):
+            return lineno
+    return 0
+
+
+_FORMS = {
+    "constant": ("LEVEL", 1, 1),
+    "ramp": ("START:STOP:DURATION[:T0]", 3, 4),
+    "step": ("TIME:BEFORE:AFTER", 3, 3),
+    "sine": ("AMPLITUDE:PERIOD[:OFFSET[:PHASE]]", 2, 4),
+    "table": ("FILE.csv", 1, 1),
+}
+
+
+def parse_profile(spec: str, *, name: str = "profile") -> Profile:
+    """Parse the compact form of a profile.
+
+    Forms: ``constant:LEVEL`` (or a bare number), ``ramp:START:STOP:DURATION[:T0]``,
+    ``step:TIME:BEFORE:AFTER``, ``sine:AMPLITUDE:PERIOD[:OFFSET[:PHASE]]``,
+    ``table:FILE.csv``.
+
+    Parameters
+    ----------
+    spec : str
+        The text.
+    name : str, optional
+        What the profile is for (used in error messages, e.g. ``--steer``).
+    """
+    s = spec.strip()
+    try:
+        return Constant(level=float(s))
+    except ValueError:
+        pass
+    kind, _, rest = s.partition(":")
+    kind = kind.lower()
+    if kind not in _FORMS:
+        raise ConfigError(
+            f"{name} = {spec!r}: unknown profile {kind!r}; use one of "
+            + ", ".join(f"{k}:{f}" for k, (f, _, _) in _FORMS.items())
+        )
+    form, nmin, nmax = _FORMS[kind]
+    if kind == "table":
+        if not rest:
+            raise ConfigError(f"{name} = {spec!r}: expected table:FILE.csv")
+        return Table.from_csv(rest)
+    parts = rest.split(":") if rest else []
+    if not nmin <= len(parts) <= nmax:
+        raise ConfigError(f"{name} = {spec!r}: expected {kind}:{form}")
+    try:
+        nums = [float(x) for x in parts]
+    except ValueError:
+        raise ConfigError(f"{name} = {spec!r}: expected numbers in {kind}:{form}") from None
+    try:
+        if kind == "constant":
+            return Constant(level=nums[0])
+        if kind == "ramp":
+            return Ramp(start=nums[0], stop=nums[1], duration=nums[2], t0=nums[3] if len(nums) > 3 else 0.0)
+        if kind == "step":
+            return Step(time=nums[0], before=nums[1], after=nums[2])
+        keys = ["amplitude", "period", "offset", "phase"]
+        return Sine(**dict(zip(keys, nums)))
+    except ConfigError as exc:
+        raise ConfigError(f"{name} = {spec!r}: {exc}") from None
+
+
+_DICT_KINDS: dict[str, tuple[type[Profile], set[str]]] = {
+    "constant": (Constant, {"level"}),
+    "ramp": (Ramp, {"start", "stop", "duration", "t0"}),
+    "step": (Step, {"time", "before", "after"}),
+    "sine": (Sine, {"amplitude", "period", "offset", "phase"}),
+}
+
+
+def profile_from_dict(data: Any, *, where: str = "profile") -> Profile:
+    """Build a profile from a TOML table such as ``{kind = "ramp", start = 0.26, ...}``.
+
+    ``kind = "table"`` takes ``file`` (a CSV path) or ``times`` and ``values`` arrays.
+    """
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a table with a 'kind' key, got {data!r}")
+    kind = data.get("kind")
+    if kind == "table":
+        v.check_keys(where, data, {"kind", "file", "times", "values"})
+        if "file" in data:
+            return Table.from_csv(v.text(f"{where}.file", data["file"]))
+        try:
+            return Table(times=tuple(data.get("times", ())), values=tuple(data.get("values", ())))
+        except (ConfigError, TypeError) as exc:
+            raise ConfigError(f"{where}: {exc}") from None
+    if kind not in _DICT_KINDS:
+        raise ConfigError(
+            f"{where}.kind = {kind!r}: expected one of {', '.join([*_DICT_KINDS, 'table'])}"
+        )
+    cls, keys = _DICT_KINDS[kind]
+    v.check_keys(where, data, keys | {"kind"})
+    args = {k: data[k] for k in keys if k in data}
+    try:
+        return cls(**args)
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+
+
+def check_range(
+    profile: Profile,
+    name: str,
+    *,
+    gt: float | None = None,
+    ge: float | None = None,
+    lt: float | None = None,
+    le: float | None = None,
+    unit: str = "",
+) -> Profile:
+    """Check that every value of ``profile`` lies within the bounds; return it."""
+    lo, hi = profile.bounds()
+    for bound, val in (("lowest", lo), ("highest", hi)):
+        try:
+            v.real(name, val, gt=gt, ge=ge, lt=lt, le=le, unit=unit)
+        except ConfigError as exc:
+            raise ConfigError(f"{name} {profile.spec()!r}: its {bound} value {val:g} is {str(exc).split(': ', 1)[1]}") from None
+    return profile
+

@@ -1,0 +1,413 @@
+"""Vehicle parameters: two tracked units and the articulation joint.
+
+The parameters are frozen dataclasses, validated at construction. Names are
+spelled out; the paper's symbols (m1, L1H, B, ...) are available as
+properties of :class:`Vehicle` and as keywords of :meth:`Vehicle.from_symbols`
+and :meth:`Vehicle.replace`.
+
+Yaw inertias that are not given default to a uniform box over the track
+contact length and the gauge, ``I = m (L**2 + B**2) / 12`` (an assumption: the
+paper gives no inertias; see ``docs/theory.md``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import _validate as v
+from .core import params as P
+from .errors import ConfigError
+from .io import read_toml, write_text_atomic
+
+__all__ = [
+    "Unit",
+    "Vehicle",
+    "load_vehicle",
+    "list_presets",
+    "preset",
+    "vehicle_from_dict",
+]
+
+#: Largest number of road wheels per side accepted.
+MAX_ROAD_WHEELS = 64
+
+
+@dataclass(frozen=True, kw_only=True)
+class Unit:
+    """One tracked unit (front or rear body) of an articulated tracked vehicle.
+
+    Parameters
+    ----------
+    mass : float
+        Mass of the unit, kg (paper: m_i). Must be > 0.
+    contact_length : float
+        Ground-contact length of each track, m (paper: L_i). Must be > 0.
+    cg_height : float
+        Height of the centre of gravity above the ground, m (paper: h_ic). Must be >= 0.
+    joint_distance : float
+        Longitudinal distance from the CG to the articulation joint, m
+        (paper: L_1H for the front unit, measured rearward; L_2H for the rear
+        unit, measured forward). Must be > 0.
+    road_wheels : int
+        Road wheels per side, evenly spaced over the contact length with the
+        first and last at +-L/2 (paper: n_i). From 2 to 64.
+    yaw_inertia : float or None, optional
+        Yaw moment of inertia about the CG, kg m^2 (paper: I_iz). ``None``
+        means "not given": :meth:`Vehicle.yaw_inertia` then uses the uniform-box
+        assumption ``m (L**2 + B**2) / 12``.
+    """
+
+    mass: float
+    contact_length: float
+    cg_height: float
+    joint_distance: float
+    road_wheels: int = 5
+    yaw_inertia: float | None = None
+
+    def __post_init__(self) -> None:
+        s = object.__setattr__
+        s(self, "mass", v.real("mass", self.mass, gt=0, unit="kg"))
+        s(self, "contact_length", v.real("contact_length", self.contact_length, gt=0, unit="m"))
+        s(self, "cg_height", v.real("cg_height", self.cg_height, ge=0, unit="m"))
+        s(self, "joint_distance", v.real("joint_distance", self.joint_distance, gt=0, unit="m"))
+        s(self, "road_wheels", v.integer("road_wheels", self.road_wheels, ge=2, le=MAX_ROAD_WHEELS))
+        if self.yaw_inertia is not None:
+            s(self, "yaw_inertia", v.real("yaw_inertia", self.yaw_inertia, gt=0, unit="kg m^2"))
+
+    def road_wheel_positions(self) -> np.ndarray:
+        """Longitudinal positions x_k of the road wheels in the body frame, m.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``road_wheels`` values from +L/2 (k = 1, front) to -L/2 (k = n, rear).
+        """
+        return np.linspace(self.contact_length / 2, -self.contact_length / 2, self.road_wheels)
+
+
+_UNIT_FIELDS = [f.name for f in dataclasses.fields(Unit)]
+
+#: paper symbol -> (unit attribute or None for vehicle-level, field name)
+_SYMBOLS: dict[str, tuple[str | None, str]] = {
+    "m1": ("front", "mass"),
+    "m2": ("rear", "mass"),
+    "I1z": ("front", "yaw_inertia"),
+    "I2z": ("rear", "yaw_inertia"),
+    "L1H": ("front", "joint_distance"),
+    "L2H": ("rear", "joint_distance"),
+    "L1": ("front", "contact_length"),
+    "L2": ("rear", "contact_length"),
+    "h1c": ("front", "cg_height"),
+    "h2c": ("rear", "cg_height"),
+    "n1": ("front", "road_wheels"),
+    "n2": ("rear", "road_wheels"),
+    "B": (None, "gauge"),
+    "hH": (None, "joint_height"),
+}
+_SYMBOL_OF = {(u, f): s for s, (u, f) in _SYMBOLS.items()}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Vehicle:
+    """An articulated tracked vehicle: front unit, rear unit, joint and gauge.
+
+    Parameters
+    ----------
+    front, rear : Unit
+        The front (1) and rear (2) units.
+    gauge : float
+        Distance between the centre lines of the left and right tracks, m
+        (paper: B). Must be > 0.
+    joint_height : float
+        Height of the articulation joint above the ground, m (paper: h_H). Must be >= 0.
+    name : str, optional
+        Short name (presets use their file name).
+    source : str, optional
+        Where the numbers come from (citation).
+    notes : str, optional
+        Assumptions and remarks.
+
+    Examples
+    --------
+    >>> from atvsim import preset
+    >>> veh = preset("paper-fig5")
+    >>> veh.L2H
+    0.6
+    >>> veh.replace(L2H=0.5).L2H
+    0.5
+    """
+
+    front: Unit
+    rear: Unit
+    gauge: float
+    joint_height: float
+    name: str = ""
+    source: str = ""
+    notes: str = ""
+
+    def __post_init__(self) -> None:
+        for role in ("front", "rear"):
+            if not isinstance(getattr(self, role), Unit):
+                raise ConfigError(f"{role} = {getattr(self, role)!r}: expected an atvsim.Unit")
+        object.__setattr__(self, "gauge", v.real("gauge (B)", self.gauge, gt=0, unit="m"))
+        object.__setattr__(
+            self, "joint_height", v.real("joint_height (hH)", self.joint_height, ge=0, unit="m")
+        )
+        for name in ("name", "source", "notes"):
+            v.text(name, getattr(self, name))
+
+    # ------------------------------------------------------------------ symbols
+    @classmethod
+    def from_symbols(cls, *, name: str = "", source: str = "", notes: str = "", **symbols: Any) -> Vehicle:
+        """Build a vehicle from the paper's symbols.
+
+        Parameters
+        ----------
+        **symbols
+            ``m1, m2, L1H, L2H, L1, L2, h1c, h2c, hH, B`` (required) and
+            ``n1, n2, I1z, I2z`` (optional), in SI units.
+
+        Returns
+        -------
+        Vehicle
+        """
+        unknown = sorted(set(symbols) - set(_SYMBOLS))
+        if unknown:
+            raise ConfigError(
+                f"unknown vehicle symbol {unknown[0]!r}; allowed are {', '.join(_SYMBOLS)}"
+            )
+        optional = {"n1", "n2", "I1z", "I2z"}
+        missing = [s for s in _SYMBOLS if s not in symbols and s not in optional]
+        if missing:
+            raise ConfigError(f"missing vehicle symbol {missing[0]!r}")
+        units: dict[str, dict[str, Any]] = {"front": {}, "rear": {}}
+        top: dict[str, Any] = {}
+        for sym, value in symbols.items():
+            role, fname = _SYMBOLS[sym]
+            (units[role] if role else top)[fname] = value
+        return vehicle_from_dict(
+            {"name": name, "source": source, "notes": notes, **top, **units}, where="symbols"
+        )
+
+    def replace(self, **changes: Any) -> Vehicle:
+        """Return a copy with some parameters changed (paper symbols or field names).
+
+        Parameters
+        ----------
+        **changes
+            Paper symbols (``L2H=0.6``, ``n1=4``, ``I1z=None``) or the
+            vehicle-level fields ``gauge``, ``joint_height``, ``name``,
+            ``source``, ``notes``; ``front``/``rear`` take a :class:`Unit`.
+
+        Returns
+        -------
+        Vehicle
+        """
+        top: dict[str, Any] = {}
+        unit_changes: dict[str, dict[str, Any]] = {"front": {}, "rear": {}}
+        vehicle_fields = {f.name for f in dataclasses.fields(Vehicle)}
+        for key, value in changes.items():
+            if key in _SYMBOLS:
+                role, fname = _SYMBOLS[key]
+                if role is None:
+                    top[fname] = value
+                else:
+                    unit_changes[role][fname] = value
+            elif key in vehicle_fields:
+                top[key] = value
+            else:
+                raise ConfigError(
+                    f"unknown vehicle parameter {key!r}; allowed are {', '.join(_SYMBOLS)}, "
+                    f"{', '.join(sorted(vehicle_fields))}"
+                )
+        for role, ch in unit_changes.items():
+            if ch:
+                base = top.get(role, getattr(self, role))
+                try:
+                    top[role] = dataclasses.replace(base, **ch)
+                except ConfigError as exc:
+                    raise ConfigError(f"{role}.{exc}") from None
+        return dataclasses.replace(self, **top)
+
+    def yaw_inertia(self, unit: str) -> float:
+        """Yaw inertia of ``unit`` ('front' or 'rear'), kg m^2, default applied."""
+        u: Unit = getattr(self, unit)
+        if u.yaw_inertia is not None:
+            return u.yaw_inertia
+        return u.mass * (u.contact_length**2 + self.gauge**2) / 12.0
+
+    m1 = property(lambda self: self.front.mass, doc="Front-unit mass m1, kg.")
+    m2 = property(lambda self: self.rear.mass, doc="Rear-unit mass m2, kg.")
+    I1z = property(lambda self: self.yaw_inertia("front"), doc="Front yaw inertia I1z, kg m^2.")
+    I2z = property(lambda self: self.yaw_inertia("rear"), doc="Rear yaw inertia I2z, kg m^2.")
+    L1H = property(lambda self: self.front.joint_distance, doc="Front CG to joint L1H, m.")
+    L2H = property(lambda self: self.rear.joint_distance, doc="Rear CG to joint L2H, m.")
+    L1 = property(lambda self: self.front.contact_length, doc="Front track contact length L1, m.")
+    L2 = property(lambda self: self.rear.contact_length, doc="Rear track contact length L2, m.")
+    h1c = property(lambda self: self.front.cg_height, doc="Front CG height h1c, m.")
+    h2c = property(lambda self: self.rear.cg_height, doc="Rear CG height h2c, m.")
+    n1 = property(lambda self: self.front.road_wheels, doc="Front road wheels per side n1.")
+    n2 = property(lambda self: self.rear.road_wheels, doc="Rear road wheels per side n2.")
+    B = property(lambda self: self.gauge, doc="Track gauge B, m.")
+    hH = property(lambda self: self.joint_height, doc="Joint height hH, m.")
+
+    def symbols(self) -> dict[str, float]:
+        """All paper symbols with their values (defaults applied), SI units."""
+        return {s: float(getattr(self, s)) if s not in ("n1", "n2") else getattr(self, s) for s in _SYMBOLS}
+
+    def to_array(self) -> np.ndarray:
+        """Pack the vehicle into the flat float64 array read by :mod:`atvsim.core`."""
+        p = np.empty(P.VEHICLE_SIZE)
+        p[P.M1], p[P.I1Z], p[P.L1H], p[P.L1] = self.m1, self.I1z, self.L1H, self.L1
+        p[P.H1C], p[P.N1] = self.h1c, self.n1
+        p[P.M2], p[P.I2Z], p[P.L2H], p[P.L2] = self.m2, self.I2z, self.L2H, self.L2
+        p[P.H2C], p[P.N2] = self.h2c, self.n2
+        p[P.B], p[P.HH] = self.B, self.hH
+        return p
+
+    # ------------------------------------------------------------------ TOML
+    def to_dict(self) -> dict[str, Any]:
+        """The vehicle as a plain dict in the TOML file layout."""
+        d: dict[str, Any] = {}
+        for key in ("name", "source", "notes"):
+            if getattr(self, key):
+                d[key] = getattr(self, key)
+        d["gauge"] = self.gauge
+        d["joint_height"] = self.joint_height
+        for role in ("front", "rear"):
+            u = getattr(self, role)
+            d[role] = {f: getattr(u, f) for f in _UNIT_FIELDS if getattr(u, f) is not None}
+        return d
+
+    def to_toml(self) -> str:
+        """The vehicle as TOML text (readable by :func:`load_vehicle`)."""
+        d = self.to_dict()
+        lines = []
+        for key in ("name", "source", "notes"):
+            if key in d:
+                lines.append(f"{key} = {_toml_str(d[key])}")
+        lines.append(f"gauge = {d['gauge']!r}  # B, m")
+        lines.append(f"joint_height = {d['joint_height']!r}  # hH, m")
+        for role in ("front", "rear"):
+            lines.append("")
+            lines.append(f"[{role}]")
+            for fname, value in d[role].items():
+                sym = _SYMBOL_OF.get((role, fname), "")
+                lines.append(f"{fname} = {value!r}  # {sym}")
+        return "\n".join(lines) + "\n"
+
+    def save(self, path: str | os.PathLike[str], *, force: bool = False) -> Path:
+        """Write the vehicle to a TOML file atomically.
+
+        Parameters
+        ----------
+        path : path-like
+            Destination file.
+        force : bool, optional
+            Overwrite an existing file (default: refuse).
+        """
+        return write_text_atomic(path, self.to_toml(), force=force)
+
+
+def _toml_str(s: str) -> str:
+    if "\n" in s:
+        return '"""\n' + s.replace("\\", "\\\\").replace('"""', '\\"\\"\\"') + '"""'
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+_TOP_KEYS = {"name", "source", "notes", "gauge", "joint_height", "front", "rear"}
+
+
+def vehicle_from_dict(data: dict[str, Any], *, where: str = "vehicle") -> Vehicle:
+    """Build a :class:`Vehicle` from a dict in the TOML file layout.
+
+    Parameters
+    ----------
+    data : dict
+        Keys ``gauge``, ``joint_height``, tables ``front`` and ``rear`` (keys:
+        the fields of :class:`Unit`), optional ``name``, ``source``, ``notes``.
+    where : str, optional
+        Prefix for error messages (e.g. the file name).
+
+    Raises
+    ------
+    ConfigError
+        Naming the key, the value and what is allowed.
+    """
+    v.check_keys(where, data, _TOP_KEYS, {"gauge", "joint_height", "front", "rear"})
+    units = {}
+    for role in ("front", "rear"):
+        table = v.check_keys(f"{where}: [{role}]", data[role], set(_UNIT_FIELDS),
+                             {"mass", "contact_length", "cg_height", "joint_distance"})
+        try:
+            units[role] = Unit(**table)
+        except ConfigError as exc:
+            key = str(exc).split(" ", 1)[0]
+            sym = _SYMBOL_OF.get((role, key))
+            label = f"{role}.{key}" + (f" ({sym})" if sym else "")
+            raise ConfigError(f"{where}: {label}{str(exc)[len(key):]}") from None
+    try:
+        return Vehicle(
+            front=units["front"],
+            rear=units["rear"],
+            gauge=data["gauge"],
+            joint_height=data["joint_height"],
+            name=data.get("name", ""),
+            source=data.get("source", ""),
+            notes=data.get("notes", ""),
+        )
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+
+
+def list_presets() -> list[str]:
+    """Names of the vehicle presets shipped with atvsim."""
+    files = resources.files("atvsim.presets").iterdir()
+    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+
+
+def preset(name: str) -> Vehicle:
+    """Load a shipped vehicle preset by name (see :func:`list_presets`)."""
+    if not isinstance(name, str) or name not in list_presets():
+        raise ConfigError(
+            f"unknown vehicle preset {name!r}; available: {', '.join(list_presets())}"
+        )
+    ref = resources.files("atvsim.presets").joinpath(f"{name}.toml")
+    with resources.as_file(ref) as p:
+        return load_vehicle(p)
+
+
+def load_vehicle(path_or_name: str | os.PathLike[str]) -> Vehicle:
+    """Load a vehicle from a TOML file, or a preset by name.
+
+    Parameters
+    ----------
+    path_or_name : str or path-like
+        A path to a TOML file, or the name of a shipped preset
+        (``paper-table1``, ``paper-fig5``, ...).
+
+    Returns
+    -------
+    Vehicle
+
+    Raises
+    ------
+    ConfigError
+        For a missing or malformed file, an unknown key (named), a value out of
+        range (named, with the allowed range) or an unknown preset.
+    """
+    s = os.fspath(path_or_name)
+    p = Path(s)
+    if not (s.endswith(".toml") or p.exists() or os.sep in s):
+        return preset(s)
+    data = read_toml(p)
+    if "vehicle" in data and isinstance(data["vehicle"], dict) and len(data) == 1:
+        data = data["vehicle"]
+    return vehicle_from_dict(data, where=str(p))

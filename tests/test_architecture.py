@@ -1,0 +1,38 @@
+"""The layering contract: atvsim.core imports nothing from the outer layers."""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_import_linter_contract():
+    exe = shutil.which("lint-imports")
+    if exe is None:
+        pytest.fail("lint-imports (import-linter, a test extra) is not installed")
+    r = subprocess.run([exe], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "core does not import the outer layers KEPT" in r.stdout
+
+
+def test_every_outer_module_is_forbidden_to_core():
+    """A new outer-layer module must join the contract, or core could import it unnoticed."""
+    import tomllib
+
+    import atvsim
+
+    cfg = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    (contract,) = [c for c in cfg["tool"]["importlinter"]["contracts"] if c["name"].startswith("core")]
+    pkg = Path(atvsim.__file__).parent
+    outer = {f"atvsim.{p.stem}" for p in pkg.glob("*.py") if p.stem != "__init__"}
+    outer |= {f"atvsim.{p.name}" for p in pkg.iterdir() if (p / "__init__.py").exists() and p.name != "core"}
+    assert outer <= set(contract["forbidden_modules"]), outer - set(contract["forbidden_modules"])
+
+
+def test_package_is_typed():
+    import atvsim
+
+    assert (Path(atvsim.__file__).parent / "py.typed").exists()
