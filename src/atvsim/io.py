@@ -67,6 +67,7 @@ def atomic_write(
             writer(fh)
             fh.flush()
             os.fsync(fh.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
         os.replace(tmp, p)
     except BaseException:
         try:
@@ -81,6 +82,12 @@ def write_text_atomic(path: str | os.PathLike[str], text: str, *, force: bool = 
     """Write ``text`` (UTF-8) to ``path`` atomically; see :func:`atomic_write`."""
     data = text.encode("utf-8")
     return atomic_write(path, lambda fh: fh.write(data), force=force)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover
     from .path import KinematicPath
 
-__all__ = ["plot_path", "new_figure"]
+__all__ = ["plot_path", "plot_simulation", "new_figure"]
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] = (6.4, 4.8)) -> tuple[Any, Any]:
@@ -60,4 +60,50 @@ def plot_path(result: KinematicPath, ax: Any = None, *, label: str | None = None
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, lw=0.3)
     ax.legend(fontsize="small")
+    return ax
+
+
+def plot_simulation(result: Any, axes: Any = None) -> Any:
+    """Path, speeds, articulation angle with steer moment, and load margin of a dynamic run.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    axes : sequence of 4 Axes, optional
+
+    Returns
+    -------
+    numpy.ndarray of Axes
+    """
+    import numpy as np
+
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(2, 2, figsize=(10, 7.5), layout="constrained")
+    ax = np.asarray(axes).ravel()
+    t = result["t_s"]
+    plot_path(result, ax=ax[0])
+    ax[0].set_title("path", fontsize="medium")
+    ax[1].plot(t, result["v1x_m_s"], label="$v_{1x}$")
+    ax[1].plot(t, result["v1y_m_s"], label="$v_{1y}$")
+    ax[1].plot(t, result["w1_rad_s"], label=r"$\omega_1$ / (rad/s)")
+    ax[1].set_xlabel("t / s")
+    ax[1].set_ylabel("speed / (m/s)")
+    ax[1].set_title("front-unit velocities", fontsize="medium")
+    ax[2].plot(t, result["alpha_rad"], label=r"$\alpha$")
+    ax[2].set_xlabel("t / s")
+    ax[2].set_ylabel(r"$\alpha$ / rad")
+    twin = ax[2].twinx()
+    twin.plot(t, result["M_Nm"], color="C3", lw=0.9, label="M")
+    twin.set_ylabel("steer moment M / (N m)", color="C3")
+    ax[2].set_title("articulation and steer moment", fontsize="medium")
+    ax[3].plot(t, result["load_margin"], label="min load / mean load")
+    ax[3].axhline(0.0, color="k", lw=0.6)
+    ax[3].set_xlabel("t / s")
+    ax[3].set_ylabel("load margin / -")
+    ax[3].set_title("load margin (< 0: lift-off)", fontsize="medium")
+    for a in ax[1:]:
+        a.grid(True, lw=0.3)
+        a.legend(fontsize="small")
     return ax

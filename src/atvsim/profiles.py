@@ -12,7 +12,9 @@ reported by :meth:`Profile.jumps`.
 
 from __future__ import annotations
 
+import math
 import os
+from bisect import bisect_right
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -48,6 +50,8 @@ class Profile:
 
     def acceleration(self, t: Any) -> Any:
         """Second time derivative at ``t`` (zero for piecewise-linear profiles)."""
+        if isinstance(t, (float, int)):
+            return 0.0
         return np.zeros_like(np.asarray(t, dtype=float))[()]
 
     @property
@@ -91,7 +95,21 @@ class _PiecewiseLinear(Profile):
             slope = np.zeros_like(t)
         return t, i, inside, slope
 
+    def _scalar(self, t: float) -> tuple[float, float]:
+        """(value, rate) at a scalar time, without numpy overhead."""
+        tk, vk = self.times, self.values
+        i = bisect_right(tk, t) - 1
+        if i < 0:
+            return vk[0], 0.0
+        if i >= len(tk) - 1:
+            return vk[-1], 0.0
+        dt = tk[i + 1] - tk[i]
+        slope = (vk[i + 1] - vk[i]) / dt if dt > 0 else 0.0
+        return vk[i] + slope * (t - tk[i]), slope
+
     def value(self, t: Any) -> Any:
+        if isinstance(t, (float, int)):
+            return self._scalar(float(t))[0]
         tk, vk = self._knots()
         tt, i, inside, slope = self._segment(t)
         ii = np.clip(i, 0, len(tk) - 1)
@@ -100,6 +118,8 @@ class _PiecewiseLinear(Profile):
         return out[()] if out.ndim == 0 else out
 
     def rate(self, t: Any) -> Any:
+        if isinstance(t, (float, int)):
+            return self._scalar(float(t))[1]
         _, _, inside, slope = self._segment(t)
         out = np.where(inside, slope, 0.0)
         return out[()] if out.ndim == 0 else out
@@ -239,13 +259,20 @@ class Sine(Profile):
         return 2 * np.pi * np.asarray(t, dtype=float) / self.period + self.phase
 
     def value(self, t: Any) -> Any:
+        if isinstance(t, (float, int)):
+            return self.offset + self.amplitude * math.sin(2 * math.pi * t / self.period + self.phase)
         return self.offset + self.amplitude * np.sin(self._arg(t))
 
     def rate(self, t: Any) -> Any:
+        if isinstance(t, (float, int)):
+            return self.amplitude * (2 * math.pi / self.period) * math.cos(2 * math.pi * t / self.period + self.phase)
         return self.amplitude * (2 * np.pi / self.period) * np.cos(self._arg(t))
 
     def acceleration(self, t: Any) -> Any:
-        return -self.amplitude * (2 * np.pi / self.period) ** 2 * np.sin(self._arg(t))
+        w = 2 * math.pi / self.period
+        if isinstance(t, (float, int)):
+            return -self.amplitude * w * w * math.sin(w * t + self.phase)
+        return -self.amplitude * w**2 * np.sin(self._arg(t))
 
     def bounds(self) -> tuple[float, float]:
         a = abs(self.amplitude)

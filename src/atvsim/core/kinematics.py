@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._jit import inline
+
 __all__ = [
     "rear_velocity",
     "body_acceleration",
@@ -33,6 +35,7 @@ __all__ = [
 ]
 
 
+@inline
 def rear_velocity(v1x, v1y, w1, alpha, dalpha, L1H, L2H):
     """Rear-unit CG velocity in the rear body frame, eq. (2) in ISO signs.
 
@@ -61,6 +64,7 @@ def rear_velocity(v1x, v1y, w1, alpha, dalpha, L1H, L2H):
     return v2x, v2y, w2
 
 
+@inline
 def body_acceleration(vx, vy, w, dvx, dvy):
     """CG acceleration in the body frame, eqs. (3)-(4) in ISO signs.
 
@@ -69,6 +73,7 @@ def body_acceleration(vx, vy, w, dvx, dvy):
     return dvx - w * vy, dvy + w * vx
 
 
+@inline
 def rear_acceleration(v1x, v1y, w1, dv1x, dv1y, dw1, alpha, dalpha, ddalpha, L1H, L2H):
     """Rear-unit CG acceleration in the rear body frame from the front unit, eq. (5).
 
@@ -187,6 +192,7 @@ def slip_angle(sx, sy):
     return np.arctan2(sy, sx)
 
 
+@inline
 def no_slip_yaw_rate(v, alpha, dalpha, L1H, L2H):
     """Front yaw rate when neither unit slips sideways (v1y = v2y = 0).
 

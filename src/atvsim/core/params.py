@@ -27,5 +27,18 @@ HH = 13  #: height of the articulation joint, m
 
 VEHICLE_SIZE = 14  #: length of the flat vehicle parameter array
 
+# model block, after the vehicle block (see atvsim.dynamics.model_array)
+G = 14  #: gravitational acceleration, m/s^2
+TERRAIN_KIND = 15  #: 0 = firm ground (loads under road wheels), 1 = soft ground (uniform pressure)
+C_LAT = 16  #: lateral (steer) resistance coefficient: mu on firm, eps_steer on soft ground
+C_LON = 17  #: longitudinal (motion) resistance coefficient: f_r on firm, eps_long on soft ground
+EPS = 18  #: regularisation speed of sign(): sign(s) -> clip(s / EPS, -1, 1), m/s (0 = hard sign)
+FORMULATION = 19  #: 0 = consistent Newton-Euler (the default)
+
+MODEL_SIZE = 20  #: length of the full flat model parameter array
+
+TERRAIN_FIRM = 0
+TERRAIN_SOFT = 1
+
 #: offset between the front-unit and the rear-unit blocks
 UNIT_STRIDE = M2 - M1

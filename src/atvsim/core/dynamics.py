@@ -1,0 +1,327 @@
+"""Consistent Newton-Euler dynamics of the articulated tracked vehicle (MODEL.md section 5).
+
+Two planar rigid bodies joined by a revolute joint at O_H; generalised
+velocities v1x, v1y, w1 (front body frame) and the articulation rate. Forces:
+the ground resistance of :mod:`atvsim.core.ground` (loads transferred by the
+actual inertial and joint forces), the four track driving forces, the steer
+moment M (+M on the front unit, -M on the rear) and the joint reaction
+(F on the front unit, -F on the rear). Moments are taken about each CG and the
+centripetal acceleration is counted once (no separate centrifugal force).
+
+Per evaluation the six equations (Newton x, y and Euler for each unit) are
+linear in the six unknowns ``z = [dv1x, dv1y, dw1, ddalpha or M, Fx, Fy]``:
+the loads depend on the accelerations and joint forces linearly, and the
+friction directions depend on velocities only. So the residual is exactly
+affine in ``z``; its matrix is built from seven residual evaluations and one
+6x6 solve gives the accelerations, the joint force and (prescribed-alpha
+mode) the steer moment.
+
+Everything is scalar, SI, flat-array code: ``rhs`` and friends are compiled
+with numba (``.py_func`` runs the same code as plain Python).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import params as P
+from . import state as S
+from ._jit import inline, jit
+from .ground import unit_forces, unit_min_load_margin
+from .kinematics import rear_acceleration, rear_velocity
+
+
+@inline
+def unit_block(p, unit):
+    """(m, I, LH, L, h, n) of unit 0 (front) or 1 (rear) from the flat parameter array."""
+    o = unit * P.UNIT_STRIDE
+    return p[o + P.M1], p[o + P.I1Z], p[o + P.L1H], p[o + P.L1], p[o + P.H1C], p[o + P.N1]
+
+
+@inline
+def ground_basis(p, unit, vx, vy, w, out, o):
+    """Ground force (Fx, Fy, Mz) of ``unit`` at (Mx, My) = (0, 0), (1, 0), (0, 1), into out[o:o+9].
+
+    The force is affine in the moments (Mx, My) that set the loads, so these
+    three evaluations give it for any loads.
+    """
+    m, _, _, L, _, n = unit_block(p, unit)
+    kind = int(p[P.TERRAIN_KIND])
+    g, B = p[P.G], p[P.B]
+    cl, cn, eps = p[P.C_LAT], p[P.C_LON], p[P.EPS]
+    a = unit_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 0.0, 0.0)
+    b = unit_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 1.0, 0.0)
+    c = unit_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 0.0, 1.0)
+    for i in range(3):
+        out[o + i] = a[i]
+        out[o + 3 + i] = b[i] - a[i]
+        out[o + 6 + i] = c[i] - a[i]
+
+
+@inline
+def load_moments(p, v1x, v1y, w1, alpha, dalpha, dv1x, dv1y, dw1, ddalpha, fx, fy):
+    """Roll and pitch moments (Mx1, My1, Mx2, My2) of the forces at height, N m.
+
+    Inertial force -m a at the CG height, joint force at hH (F on the front
+    unit, -F rotated into the rear frame on the rear unit). Also returns the
+    body accelerations (a1x, a1y, a2x, a2y).
+    """
+    m1, _, L1H, _, h1, _ = unit_block(p, 0)
+    m2, _, L2H, _, h2, _ = unit_block(p, 1)
+    hH = p[P.HH]
+    a1x = dv1x - w1 * v1y
+    a1y = dv1y + w1 * v1x
+    a2x, a2y = rear_acceleration(v1x, v1y, w1, dv1x, dv1y, dw1, alpha, dalpha, ddalpha, L1H, L2H)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    f2x = -(ca * fx - sa * fy)
+    f2y = -(sa * fx + ca * fy)
+    mx1 = h1 * (-m1 * a1y) + hH * fy
+    my1 = h1 * (-m1 * a1x) + hH * fx
+    mx2 = h2 * (-m2 * a2y) + hH * f2y
+    my2 = h2 * (-m2 * a2x) + hH * f2x
+    return mx1, my1, mx2, my2, a1x, a1y, a2x, a2y
+
+
+@inline
+def residual(p, x, u, z, mode, basis, out):
+    """The six Newton-Euler residuals for unknowns ``z`` (see the module docstring).
+
+    Rows: front Newton x, front Newton y, front Euler (about CG1), rear Newton x,
+    rear Newton y, rear Euler (about CG2); each ``inertia term - applied forces``.
+    """
+    m1, I1, L1H, _, _, _ = unit_block(p, 0)
+    m2, I2, L2H, _, _, _ = unit_block(p, 1)
+    hb = 0.5 * p[P.B]
+    v1x, v1y, w1 = x[S.V1X], x[S.V1Y], x[S.W1]
+    alpha, dalpha = x[S.ALPHA], x[S.DALPHA]
+    dv1x, dv1y, dw1 = z[S.DV1X], z[S.DV1Y], z[S.DW1]
+    if mode == S.MODE_PRESCRIBED:
+        ddalpha = u[S.DDALPHA]
+        msteer = z[S.DDALPHA_OR_M]
+    else:
+        ddalpha = z[S.DDALPHA_OR_M]
+        msteer = u[S.STEER_MOMENT]
+    fx, fy = z[S.JOINT_FX], z[S.JOINT_FY]
+    mx1, my1, mx2, my2, a1x, a1y, a2x, a2y = load_moments(
+        p, v1x, v1y, w1, alpha, dalpha, dv1x, dv1y, dw1, ddalpha, fx, fy
+    )
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    f2x = -(ca * fx - sa * fy)
+    f2y = -(sa * fx + ca * fy)
+    g1x = basis[0] + mx1 * basis[3] + my1 * basis[6]
+    g1y = basis[1] + mx1 * basis[4] + my1 * basis[7]
+    g1z = basis[2] + mx1 * basis[5] + my1 * basis[8]
+    g2x = basis[9] + mx2 * basis[12] + my2 * basis[15]
+    g2y = basis[10] + mx2 * basis[13] + my2 * basis[16]
+    g2z = basis[11] + mx2 * basis[14] + my2 * basis[17]
+    out[0] = m1 * a1x - (g1x + u[S.T1L] + u[S.T1R] + fx)
+    out[1] = m1 * a1y - (g1y + fy)
+    out[2] = I1 * dw1 - (g1z + hb * (u[S.T1R] - u[S.T1L]) - L1H * fy + msteer)
+    out[3] = m2 * a2x - (g2x + u[S.T2L] + u[S.T2R] + f2x)
+    out[4] = m2 * a2y - (g2y + f2y)
+    out[5] = I2 * (dw1 - ddalpha) - (g2z + hb * (u[S.T2R] - u[S.T2L]) + L2H * f2y - msteer)
+
+
+@inline
+def solve_small(A, b, n):
+    """Solve A y = b in place (Gaussian elimination, partial pivoting); b holds y.
+
+    Returns False if the matrix is singular.
+    """
+    for col in range(n):
+        piv = col
+        big = abs(A[col, col])
+        for r in range(col + 1, n):
+            if abs(A[r, col]) > big:
+                big = abs(A[r, col])
+                piv = r
+        if big == 0.0 or not big < math.inf:
+            return False
+        if piv != col:
+            for c in range(n):
+                A[col, c], A[piv, c] = A[piv, c], A[col, c]
+            b[col], b[piv] = b[piv], b[col]
+        for r in range(col + 1, n):
+            f = A[r, col] / A[col, col]
+            if f != 0.0:
+                for c in range(col, n):
+                    A[r, c] -= f * A[col, c]
+                b[r] -= f * b[col]
+    for r in range(n - 1, -1, -1):
+        acc = b[r]
+        for c in range(r + 1, n):
+            acc -= A[r, c] * b[c]
+        b[r] = acc / A[r, r]
+    return True
+
+
+@inline
+def fill_basis(p, x, basis):
+    """Ground-force basis of both units at state ``x`` (18 numbers)."""
+    v1x, v1y, w1 = x[S.V1X], x[S.V1Y], x[S.W1]
+    v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, x[S.ALPHA], x[S.DALPHA], p[P.L1H], p[P.L2H])
+    ground_basis(p, 0, v1x, v1y, w1, basis, 0)
+    ground_basis(p, 1, v2x, v2y, w2, basis, 9)
+
+
+@inline
+def solve_unknowns_from_basis(p, x, u, mode, basis, z):
+    """Solve the affine residual for ``z`` (6); returns False if singular."""
+    A = np.empty((S.N_UNKNOWN, S.N_UNKNOWN))
+    r0 = np.empty(S.N_UNKNOWN)
+    r1 = np.empty(S.N_UNKNOWN)
+    for i in range(S.N_UNKNOWN):
+        z[i] = 0.0
+    residual(p, x, u, z, mode, basis, r0)
+    for k in range(S.N_UNKNOWN):
+        z[k] = 1.0
+        residual(p, x, u, z, mode, basis, r1)
+        z[k] = 0.0
+        for i in range(S.N_UNKNOWN):
+            A[i, k] = r1[i] - r0[i]
+    for i in range(S.N_UNKNOWN):
+        z[i] = -r0[i]
+    return solve_small(A, z, S.N_UNKNOWN)
+
+
+@jit
+def solve_unknowns(p, x, u, mode, z):
+    """Accelerations, steer moment or ddalpha, and joint force at state ``x`` with inputs ``u``.
+
+    Parameters
+    ----------
+    p : ndarray (MODEL_SIZE,)
+        Flat model parameters (:mod:`atvsim.core.params`).
+    x : ndarray (N_STATE,)
+        State (:mod:`atvsim.core.state`).
+    u : ndarray (N_INPUT,)
+        Inputs: four thrusts (N), steer moment (N m, moment mode), ddalpha
+        (rad/s^2, prescribed mode).
+    mode : int
+        ``MODE_MOMENT`` or ``MODE_PRESCRIBED``.
+    z : ndarray (N_UNKNOWN,)
+        Output: dv1x, dv1y (m/s^2), dw1 (rad/s^2), ddalpha (rad/s^2) or M (N m),
+        joint force Fx, Fy on the front unit in its frame (N).
+
+    Returns
+    -------
+    bool
+        False if the linear system is singular.
+    """
+    basis = np.empty(18)
+    fill_basis(p, x, basis)
+    return solve_unknowns_from_basis(p, x, u, mode, basis, z)
+
+
+@jit
+def solve_from_basis(p, x, u, mode, basis, z):
+    """:func:`solve_unknowns` with a ground-force basis computed elsewhere (user terrain models)."""
+    return solve_unknowns_from_basis(p, x, u, mode, basis, z)
+
+
+@inline
+def state_derivative(p, x, u, mode, z, dx):
+    """dx/dt from the state and the solved unknowns ``z``."""
+    th1 = x[S.THETA1]
+    v1x, v1y = x[S.V1X], x[S.V1Y]
+    c, s = math.cos(th1), math.sin(th1)
+    dx[S.X1] = v1x * c - v1y * s
+    dx[S.Y1] = v1x * s + v1y * c
+    dx[S.THETA1] = x[S.W1]
+    dx[S.ALPHA] = x[S.DALPHA]
+    dx[S.V1X] = z[S.DV1X]
+    dx[S.V1Y] = z[S.DV1Y]
+    dx[S.W1] = z[S.DW1]
+    if mode == S.MODE_PRESCRIBED:
+        dx[S.DALPHA] = u[S.DDALPHA]
+    else:
+        dx[S.DALPHA] = z[S.DDALPHA_OR_M]
+
+
+@jit
+def rhs(p, x, u, mode, dx, z):
+    """State derivative ``dx`` (and unknowns ``z``) for state ``x`` and inputs ``u``.
+
+    ``dx[SPEED_ERROR_INTEGRAL]`` is left at 0: drivers with state set it.
+    Returns False if the linear system is singular.
+    """
+    ok = solve_unknowns(p, x, u, mode, z)
+    state_derivative(p, x, u, mode, z, dx)
+    dx[S.SPEED_ERROR_INTEGRAL] = 0.0
+    return ok
+
+
+@jit
+def rhs_from_basis(p, x, u, mode, basis, dx, z):
+    """:func:`rhs` with a ground-force basis computed elsewhere (user terrain models)."""
+    ok = solve_unknowns_from_basis(p, x, u, mode, basis, z)
+    state_derivative(p, x, u, mode, z, dx)
+    dx[S.SPEED_ERROR_INTEGRAL] = 0.0
+    return ok
+
+
+@jit
+def min_load_margin(p, x, z, mode, u):
+    """Smallest load over both units relative to the mean (< 0: a wheel or track end lifts off)."""
+    if mode == S.MODE_PRESCRIBED:
+        ddalpha = u[S.DDALPHA]
+    else:
+        ddalpha = z[S.DDALPHA_OR_M]
+    mx1, my1, mx2, my2, _, _, _, _ = load_moments(
+        p, x[S.V1X], x[S.V1Y], x[S.W1], x[S.ALPHA], x[S.DALPHA],
+        z[S.DV1X], z[S.DV1Y], z[S.DW1], ddalpha, z[S.JOINT_FX], z[S.JOINT_FY],
+    )
+    kind = int(p[P.TERRAIN_KIND])
+    m1, _, _, L1, _, n1 = unit_block(p, 0)
+    m2, _, _, L2, _, n2 = unit_block(p, 1)
+    a = unit_min_load_margin(kind, m1, p[P.G], L1, n1, p[P.B], mx1, my1)
+    b = unit_min_load_margin(kind, m2, p[P.G], L2, n2, p[P.B], mx2, my2)
+    return min(a, b)
+
+
+def unified_form(p, x):
+    """The unified matrix form (34)-(35) at state ``x`` (moment mode).
+
+    ``A @ [dv1x, dv1y, ddtheta1, ddalpha] = T + B @ [F1L, F1R, F2L, F2R, M]``.
+    The joint force is eliminated with the front unit's two Newton equations;
+    the four rows are then the front Euler, rear Newton x, rear Newton y and
+    rear Euler equations. Thrust columns are left/right (the paper's
+    inside/outside is left/right for alpha > 0).
+
+    Returns
+    -------
+    A : ndarray (4, 4)
+    T : ndarray (4,)
+    B : ndarray (4, 5)
+    """
+    basis = np.empty(18)
+    fill_basis(p, x, basis)
+    n = S.N_UNKNOWN
+    zero = np.zeros(n)
+    u0 = np.zeros(S.N_INPUT)
+    r00 = np.empty(n)
+    residual(p, x, u0, zero, S.MODE_MOMENT, basis, r00)
+    J = np.empty((n, n))
+    K = np.empty((n, 5))
+    r = np.empty(n)
+    for k in range(n):
+        z = zero.copy()
+        z[k] = 1.0
+        residual(p, x, u0, z, S.MODE_MOMENT, basis, r)
+        J[:, k] = r - r00
+    for k, idx in enumerate((S.T1L, S.T1R, S.T2L, S.T2R, S.STEER_MOMENT)):
+        u = u0.copy()
+        u[idx] = 1.0
+        residual(p, x, u, zero, S.MODE_MOMENT, basis, r)
+        K[:, k] = r - r00
+    E = [0, 1]
+    R = [2, 3, 4, 5]
+    q = [S.DV1X, S.DV1Y, S.DW1, S.DDALPHA_OR_M]
+    F = [S.JOINT_FX, S.JOINT_FY]
+    Sm = J[np.ix_(R, F)] @ np.linalg.inv(J[np.ix_(E, F)])
+    A = J[np.ix_(R, q)] - Sm @ J[np.ix_(E, q)]
+    T = -(r00[R] - Sm @ r00[E])
+    Bm = -(K[R, :] - Sm @ K[E, :])
+    return A, T, Bm

@@ -1,0 +1,194 @@
+"""Normal loads and ground forces of one tracked unit (paper section III).
+
+Units-free, scalar, allocation-free code that numba compiles inline (see
+:mod:`atvsim.core._jit`); called from Python it is plain Python.
+
+Friction law (MODEL.md section 4), thrust mode: at every contact point the
+lateral resistance is ``-c_lat dN sign(s_y)`` with ``s_y = v_y + w x`` the
+local lateral sliding velocity, and the longitudinal resistance is
+``-c_lon dN sign(v_x - w y_j)`` (the track line's forward velocity). ``sign``
+is regularised as ``sat(s / eps) = clip(s / eps, -1, 1)`` (a viscous zone of
+half-width ``eps`` m/s); ``eps = 0`` is the hard sign.
+
+Loads (MODEL.md section 3): linear in x, split between the sides so that
+sum N = m g, sum y N = Mx and sum x N = My, where Mx and My are the moments of
+the horizontal forces acting at height about the contact-patch centre.
+
+- firm ground: loads at the n road wheels of each side, x_k = L/2 - (k-1) L/(n-1);
+- soft ground: per unit length p_j(x) = m g / (2L) + s_j Mx / (L B) + 6 My x / L^3,
+  integrated in closed form.
+
+s_j = +1 for the left track (y = +B/2), -1 for the right (y = -B/2).
+"""
+
+from __future__ import annotations
+
+from ._jit import inline
+
+
+@inline
+def sat(s, eps):
+    """Regularised sign: ``clip(s / eps, -1, 1)``; the hard sign for ``eps == 0``."""
+    if eps > 0.0:
+        u = s / eps
+        if u > 1.0:
+            return 1.0
+        if u < -1.0:
+            return -1.0
+        return u
+    if s > 0.0:
+        return 1.0
+    if s < 0.0:
+        return -1.0
+    return 0.0
+
+
+@inline
+def _powint(xa, xb, k):
+    """Integral of x**k over [xa, xb]."""
+    return (xb ** (k + 1) - xa ** (k + 1)) / (k + 1)
+
+
+@inline
+def _piece(c, w, eps, xa, xb):
+    """Moments (k = 0, 1, 2) of sat((c + w x)/eps) over [xa, xb] where its form is fixed."""
+    if xb <= xa:
+        return 0.0, 0.0, 0.0
+    xm = 0.5 * (xa + xb)
+    sm = c + w * xm
+    if eps > 0.0 and -eps < sm < eps:  # linear zone: (c + w x)/eps
+        i0 = (c * _powint(xa, xb, 0) + w * _powint(xa, xb, 1)) / eps
+        i1 = (c * _powint(xa, xb, 1) + w * _powint(xa, xb, 2)) / eps
+        i2 = (c * _powint(xa, xb, 2) + w * _powint(xa, xb, 3)) / eps
+        return i0, i1, i2
+    sg = sat(sm, 0.0)
+    return sg * _powint(xa, xb, 0), sg * _powint(xa, xb, 1), sg * _powint(xa, xb, 2)
+
+
+@inline
+def sign_moments(c, w, eps, a, b):
+    """Closed-form ``I_k = integral_a^b x**k sat((c + w x) / eps) dx`` for k = 0, 1, 2.
+
+    Exact for the piecewise-linear law: the interval is split where
+    ``c + w x`` crosses ``-eps``, ``0`` and ``+eps``.
+
+    Returns
+    -------
+    I0, I1, I2 : float
+    """
+    if w == 0.0:
+        sg = sat(c, eps)
+        return sg * _powint(a, b, 0), sg * _powint(a, b, 1), sg * _powint(a, b, 2)
+    # breakpoints where c + w x = -eps, 0, +eps, sorted and clipped to [a, b]
+    p = (-eps - c) / w
+    q = (eps - c) / w
+    r = -c / w
+    lo = min(p, q)
+    hi = max(p, q)
+    x1 = min(max(lo, a), b)
+    x2 = min(max(r, a), b)
+    x3 = min(max(hi, a), b)
+    t0 = t1 = t2 = 0.0
+    xs0, xs1, xs2, xs3, xs4 = a, x1, x2, x3, b
+    for xa, xb in ((xs0, xs1), (xs1, xs2), (xs2, xs3), (xs3, xs4)):
+        i0, i1, i2 = _piece(c, w, eps, xa, xb)
+        t0 += i0
+        t1 += i1
+        t2 += i2
+    return t0, t1, t2
+
+
+@inline
+def firm_sum_x2(L, n):
+    """Sum of x_k**2 over the n evenly spaced road wheels: n (n+1) L^2 / (12 (n-1))."""
+    return n * (n + 1.0) * L * L / (12.0 * (n - 1.0))
+
+
+@inline
+def firm_wheel_load(m, g, L, n, B, Mx, My, side, k):
+    """Normal load (N) under road wheel k (0-based, from the front) of track ``side`` (+1 left, -1 right)."""
+    x = 0.5 * L - k * L / (n - 1.0)
+    return m * g / (2.0 * n) + side * Mx / (n * B) + My * x / (2.0 * firm_sum_x2(L, n))
+
+
+@inline
+def soft_pressure(m, g, L, B, Mx, My, side):
+    """Soft-ground pressure per unit length of track ``side``: ``p(x) = p0 + p1 x`` (N/m, N/m^2)."""
+    return m * g / (2.0 * L) + side * Mx / (L * B), 6.0 * My / (L * L * L)
+
+
+@inline
+def track_forces(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, Mx, My, side):
+    """Ground force on one track of a unit, in the unit's body frame.
+
+    Parameters
+    ----------
+    kind : int
+        0 firm ground (loads under road wheels), 1 soft ground (uniform pressure).
+    m, g, L, n, B : float
+        Unit mass (kg), gravity (m/s^2), contact length (m), road wheels per side, gauge (m).
+    c_lat, c_lon : float
+        Lateral and longitudinal resistance coefficients.
+    eps : float
+        Regularisation speed of sign(), m/s.
+    vx, vy, w : float
+        Body velocity (m/s) and yaw rate (rad/s) of the unit.
+    Mx, My : float
+        Roll and pitch moments of the forces at height, N m.
+    side : float
+        +1 left track, -1 right track.
+
+    Returns
+    -------
+    Fx, Fy, Mz : float
+        Resistance force (N) and its yaw moment about the CG (N m).
+    """
+    y = 0.5 * B * side
+    lon = sat(vx - w * y, eps)
+    if kind == 0:
+        fx_sum = 0.0
+        fy_sum = 0.0
+        mz = 0.0
+        nn = int(n + 0.5)
+        for k in range(nn):
+            x = 0.5 * L - k * L / (n - 1.0)
+            N = firm_wheel_load(m, g, L, n, B, Mx, My, side, k)
+            fy = -c_lat * N * sat(vy + w * x, eps)
+            fx = -c_lon * N * lon
+            fx_sum += fx
+            fy_sum += fy
+            mz += x * fy - y * fx
+        return fx_sum, fy_sum, mz
+    p0, p1 = soft_pressure(m, g, L, B, Mx, My, side)
+    i0, i1, i2 = sign_moments(vy, w, eps, -0.5 * L, 0.5 * L)
+    fy = -c_lat * (p0 * i0 + p1 * i1)
+    mz_lat = -c_lat * (p0 * i1 + p1 * i2)
+    fx = -c_lon * p0 * L * lon
+    return fx, fy, mz_lat - y * fx
+
+
+@inline
+def unit_forces(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, Mx, My):
+    """Total ground resistance (Fx, Fy, Mz) on a unit: the sum over its two tracks."""
+    ax, ay, az = track_forces(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, Mx, My, 1.0)
+    bx, by, bz = track_forces(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, Mx, My, -1.0)
+    return ax + bx, ay + by, az + bz
+
+
+@inline
+def unit_min_load_margin(kind, m, g, L, n, B, Mx, My):
+    """Smallest normal load over the unit's contact, divided by the mean load (1 = even, < 0 = lift-off).
+
+    Firm ground: over all road wheels; soft ground: over both track ends.
+    """
+    worst = 1e300
+    for side in (1.0, -1.0):
+        if kind == 0:
+            for k in (0, int(n + 0.5) - 1):
+                N = firm_wheel_load(m, g, L, n, B, Mx, My, side, k)
+                worst = min(worst, N / (m * g / (2.0 * n)))
+        else:
+            p0, p1 = soft_pressure(m, g, L, B, Mx, My, side)
+            for x in (-0.5 * L, 0.5 * L):
+                worst = min(worst, (p0 + p1 * x) / (m * g / (2.0 * L)))
+    return worst

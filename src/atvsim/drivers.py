@@ -1,0 +1,333 @@
+"""Drives (track driving forces) and steering (articulation) inputs.
+
+Drives, in thrust mode (the four track driving forces are inputs):
+
+- :class:`ThrustDrive`: four thrust time profiles (N);
+- :class:`SpeedHold`: a PI controller on the front unit's forward speed, its
+  total thrust shared among the tracks by a :class:`ThrustSplit`.
+
+Steering:
+
+- :class:`PrescribedSteer`: alpha(t) prescribed (the paper's assumption); the
+  steer moment M(t) is an output;
+- :class:`SteerMoment`: M(t) given, alpha free;
+- :class:`SteerServo`: M from a PD law on alpha with moment and angle limits.
+
+All are frozen, keyword-only dataclasses; profiles accept a number for a constant.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _validate as v
+from .core import state as S
+from .errors import ConfigError
+from .profiles import Constant, Profile, check_range, profile_from_dict
+
+__all__ = [
+    "ThrustSplit",
+    "ThrustDrive",
+    "SpeedHold",
+    "PrescribedSteer",
+    "SteerMoment",
+    "SteerServo",
+    "Drive",
+    "Steer",
+    "drive_from_dict",
+    "steer_from_dict",
+]
+
+
+def _profile(name: str, value: Any) -> Profile:
+    if isinstance(value, Profile):
+        return value
+    if isinstance(value, dict):
+        return profile_from_dict(value, where=name)
+    return Constant(level=v.real(name, value))
+
+
+@dataclass(frozen=True, kw_only=True)
+class ThrustSplit:
+    """How a total thrust is shared among the four tracks.
+
+    Parameters
+    ----------
+    front_share : float, optional
+        Fraction of the total thrust on the front unit, in [0, 1] (default 0.5).
+    differential : float, optional
+        Left/right split on each unit, in [-1, 1]: the right track gets
+        ``(1 + d)/2`` and the left ``(1 - d)/2`` of its unit's thrust
+        (default 0: equal; d > 0 helps a left turn).
+    """
+
+    front_share: float = 0.5
+    differential: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "front_share", v.real("front_share", self.front_share, ge=0, le=1))
+        object.__setattr__(self, "differential", v.real("differential", self.differential, ge=-1, le=1))
+
+    def split(self, total: float) -> tuple[float, float, float, float]:
+        """(front-left, front-right, rear-left, rear-right) thrusts, N."""
+        f = total * self.front_share
+        r = total - f
+        d = self.differential
+        return f * (1 - d) / 2, f * (1 + d) / 2, r * (1 - d) / 2, r * (1 + d) / 2
+
+
+@dataclass(frozen=True, kw_only=True)
+class ThrustDrive:
+    """Four track driving forces as time profiles, N (numbers mean constants).
+
+    Parameters
+    ----------
+    front_left, front_right, rear_left, rear_right : Profile or float
+    """
+
+    front_left: Profile | float = 0.0
+    front_right: Profile | float = 0.0
+    rear_left: Profile | float = 0.0
+    rear_right: Profile | float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("front_left", "front_right", "rear_left", "rear_right"):
+            object.__setattr__(self, name, _profile(f"drive.{name}", getattr(self, name)))
+
+    @classmethod
+    def equal(cls, total: float, split: ThrustSplit | None = None) -> ThrustDrive:
+        """A constant total thrust (N) shared by ``split`` (default: equally)."""
+        parts = (split or ThrustSplit()).split(v.real("total thrust", total, unit="N"))
+        return cls(front_left=parts[0], front_right=parts[1], rear_left=parts[2], rear_right=parts[3])
+
+    @property
+    def has_state(self) -> bool:
+        return False
+
+    def breakpoints(self) -> tuple[float, ...]:
+        pts: set[float] = set()
+        for name in ("front_left", "front_right", "rear_left", "rear_right"):
+            pts.update(getattr(self, name).breakpoints)
+        return tuple(sorted(pts))
+
+    def thrusts(self, t: float, x: np.ndarray, vehicle: Any, terrain: Any, gravity: float) -> tuple[float, float, float, float]:
+        """Thrusts at time ``t`` (s) and state ``x``, N."""
+        return (float(self.front_left.value(t)), float(self.front_right.value(t)),
+                float(self.rear_left.value(t)), float(self.rear_right.value(t)))
+
+    def state_rate(self, t: float, x: np.ndarray) -> float:
+        return 0.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class SpeedHold:
+    """PI speed hold on the front unit's forward speed v1x.
+
+    Total thrust = feedforward + kp e + ki integral(e), e = v_ref(t) - v1x,
+    clipped to [-max_thrust, max_thrust], then shared by ``split``.
+
+    Parameters
+    ----------
+    speed : Profile or float
+        Reference forward speed, m/s (>= 0).
+    kp : float or None, optional
+        Proportional gain, N/(m/s); default 4 (m1 + m2) per second.
+    ki : float or None, optional
+        Integral gain, N/m; default 4 (m1 + m2) per second squared.
+    feedforward : bool, optional
+        Add the straight-running resistance c_lon (m1 + m2) g (default True).
+    max_thrust : float, optional
+        Limit of the total thrust, N (default: none).
+    split : ThrustSplit, optional
+        How the total is shared (default: equally).
+    """
+
+    speed: Profile | float = 1.0
+    kp: float | None = None
+    ki: float | None = None
+    feedforward: bool = True
+    max_thrust: float = math.inf
+    split: ThrustSplit = field(default_factory=ThrustSplit)
+
+    def __post_init__(self) -> None:
+        sp = _profile("drive.speed", self.speed)
+        check_range(sp, "drive.speed", ge=0, unit="m/s")
+        object.__setattr__(self, "speed", sp)
+        if self.kp is not None:
+            object.__setattr__(self, "kp", v.real("drive.kp", self.kp, ge=0, unit="N/(m/s)"))
+        if self.ki is not None:
+            object.__setattr__(self, "ki", v.real("drive.ki", self.ki, ge=0, unit="N/m"))
+        if not isinstance(self.feedforward, bool):
+            raise ConfigError(f"drive.feedforward = {self.feedforward!r}: expected true or false")
+        mt = self.max_thrust
+        if not (isinstance(mt, (int, float)) and not isinstance(mt, bool) and mt > 0):
+            raise ConfigError(f"drive.max_thrust = {mt!r}: expected a number > 0 N")
+        if not isinstance(self.split, ThrustSplit):
+            raise ConfigError(f"drive.split = {self.split!r}: expected a ThrustSplit")
+
+    @property
+    def has_state(self) -> bool:
+        return True
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(self.speed.breakpoints)
+
+    def gains(self, vehicle: Any) -> tuple[float, float]:
+        mass = vehicle.m1 + vehicle.m2
+        return (4.0 * mass if self.kp is None else self.kp, 4.0 * mass if self.ki is None else self.ki)
+
+    def thrusts(self, t: float, x: np.ndarray, vehicle: Any, terrain: Any, gravity: float) -> tuple[float, float, float, float]:
+        kp, ki = self.gains(vehicle)
+        e = float(self.speed.value(t)) - x[S.V1X]
+        total = kp * e + ki * x[S.SPEED_ERROR_INTEGRAL]
+        if self.feedforward and terrain.core_kind is not None:
+            total += terrain.coefficients[1] * (vehicle.m1 + vehicle.m2) * gravity
+        total = min(max(total, -self.max_thrust), self.max_thrust)
+        return self.split.split(total)
+
+    def state_rate(self, t: float, x: np.ndarray) -> float:
+        return float(self.speed.value(t)) - x[S.V1X]
+
+
+@dataclass(frozen=True, kw_only=True)
+class PrescribedSteer:
+    """Articulation angle prescribed as a profile alpha(t), rad (the paper's assumption).
+
+    The steer moment that realises it is solved and reported.
+    """
+
+    alpha: Profile | float = 0.0
+    mode: int = field(default=S.MODE_PRESCRIBED, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        a = _profile("steer.alpha", self.alpha)
+        check_range(a, "steer.alpha", gt=-math.pi, lt=math.pi, unit="rad")
+        object.__setattr__(self, "alpha", a)
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(self.alpha.breakpoints)
+
+    def initial(self) -> tuple[float, float]:
+        return float(self.alpha.value(0.0)), float(self.alpha.rate(0.0))
+
+
+@dataclass(frozen=True, kw_only=True)
+class SteerMoment:
+    """Steer moment M(t) about the joint, N m (+M on the front unit, -M on the rear); alpha free."""
+
+    moment: Profile | float = 0.0
+    mode: int = field(default=S.MODE_MOMENT, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "moment", _profile("steer.moment", self.moment))
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(self.moment.breakpoints)
+
+    def initial(self) -> tuple[float, float]:
+        return 0.0, 0.0
+
+    def steer_moment(self, t: float, x: np.ndarray) -> float:
+        return float(self.moment.value(t))
+
+
+@dataclass(frozen=True, kw_only=True)
+class SteerServo:
+    """Articulation servo: M = clip(kp (a_ref - alpha) + kd (da_ref - dalpha), +-max_moment).
+
+    Parameters
+    ----------
+    alpha : Profile or float
+        Reference angle, rad; clipped to +-max_angle.
+    kp : float
+        Stiffness, N m/rad (> 0).
+    kd : float
+        Damping, N m s/rad (>= 0).
+    max_moment : float, optional
+        Moment limit, N m (default: none).
+    max_angle : float, optional
+        Limit of the reference angle, rad, in (0, pi) (default 1.2).
+    """
+
+    alpha: Profile | float = 0.0
+    kp: float = 2000.0
+    kd: float = 200.0
+    max_moment: float = math.inf
+    max_angle: float = 1.2
+    mode: int = field(default=S.MODE_MOMENT, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "alpha", _profile("steer.alpha", self.alpha))
+        object.__setattr__(self, "kp", v.real("steer.kp", self.kp, gt=0, unit="N m/rad"))
+        object.__setattr__(self, "kd", v.real("steer.kd", self.kd, ge=0, unit="N m s/rad"))
+        mm = self.max_moment
+        if not (isinstance(mm, (int, float)) and not isinstance(mm, bool) and mm > 0):
+            raise ConfigError(f"steer.max_moment = {mm!r}: expected a number > 0 N m")
+        object.__setattr__(self, "max_angle", v.real("steer.max_angle", self.max_angle, gt=0, lt=math.pi, unit="rad"))
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(self.alpha.breakpoints)
+
+    def initial(self) -> tuple[float, float]:
+        return float(np.clip(self.alpha.value(0.0), -self.max_angle, self.max_angle)), 0.0
+
+    def steer_moment(self, t: float, x: np.ndarray) -> float:
+        ref = float(self.alpha.value(t))
+        dref = float(self.alpha.rate(t))
+        if abs(ref) >= self.max_angle:
+            ref, dref = math.copysign(self.max_angle, ref), 0.0
+        m = self.kp * (ref - x[S.ALPHA]) + self.kd * (dref - x[S.DALPHA])
+        return min(max(m, -self.max_moment), self.max_moment)
+
+
+Drive = ThrustDrive | SpeedHold
+Steer = PrescribedSteer | SteerMoment | SteerServo
+
+
+def drive_from_dict(data: Any, *, where: str = "drive") -> Drive:
+    """A drive from a TOML table: ``kind = "thrust"`` or ``"speed-hold"``."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a table with a 'kind' key, got {data!r}")
+    kind = data.get("kind")
+    try:
+        if kind == "thrust":
+            keys = {"front_left", "front_right", "rear_left", "rear_right", "total", "front_share", "differential"}
+            v.check_keys(where, data, keys | {"kind"})
+            if "total" in data:
+                if set(data) & {"front_left", "front_right", "rear_left", "rear_right"}:
+                    raise ConfigError(f"{where}: give either 'total' or the four track thrusts, not both")
+                split = ThrustSplit(front_share=data.get("front_share", 0.5), differential=data.get("differential", 0.0))
+                return ThrustDrive.equal(v.real(f"{where}.total", data["total"], unit="N"), split)
+            return ThrustDrive(**{k: data[k] for k in data if k != "kind"})
+        if kind == "speed-hold":
+            keys = {"speed", "kp", "ki", "feedforward", "max_thrust", "front_share", "differential"}
+            v.check_keys(where, data, keys | {"kind"})
+            split = ThrustSplit(front_share=data.get("front_share", 0.5), differential=data.get("differential", 0.0))
+            args = {k: data[k] for k in ("speed", "kp", "ki", "feedforward", "max_thrust") if k in data}
+            return SpeedHold(split=split, **args)
+    except ConfigError as exc:
+        msg = str(exc)
+        raise ConfigError(msg if msg.startswith(where) else f"{where}: {msg}") from None
+    raise ConfigError(f"{where}.kind = {kind!r}: expected 'thrust' or 'speed-hold'")
+
+
+def steer_from_dict(data: Any, *, where: str = "steer") -> Steer:
+    """Steering from a TOML table: ``mode = "prescribed"``, ``"moment"`` or ``"servo"``."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a table with a 'mode' key, got {data!r}")
+    mode = data.get("mode")
+    table = {"prescribed": (PrescribedSteer, {"alpha"}), "moment": (SteerMoment, {"moment"}),
+             "servo": (SteerServo, {"alpha", "kp", "kd", "max_moment", "max_angle"})}
+    if mode not in table:
+        raise ConfigError(f"{where}.mode = {mode!r}: expected one of {', '.join(table)}")
+    cls, keys = table[mode]
+    v.check_keys(where, data, keys | {"mode"})
+    try:
+        return cls(**{k: data[k] for k in keys if k in data})  # type: ignore[no-any-return]
+    except ConfigError as exc:
+        msg = str(exc)
+        raise ConfigError(msg if msg.startswith(where) else f"{where}: {msg}") from None

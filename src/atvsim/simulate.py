@@ -1,0 +1,455 @@
+"""Time simulation of the articulated tracked vehicle (the solve_ivp reference path).
+
+``simulate(vehicle, terrain, drive, steer, t_end)`` integrates the consistent
+Newton-Euler dynamics (:mod:`atvsim.core.dynamics`) with
+:func:`scipy.integrate.solve_ivp`, stopping at every breakpoint of the input
+profiles, and returns a :class:`~atvsim.results.SimulationResult` with every
+named time series. It raises on solver failure unless
+``raise_on_failure=False``. Events follow scipy's protocol (``terminal``,
+``direction``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from . import _validate as v
+from .core import dynamics as cd
+from .core import ground as cg
+from .core import params as P
+from .core import state as S
+from .core.kinematics import no_slip_yaw_rate, rear_velocity, side_slip_rate
+from .dynamics import STANDARD_GRAVITY, _basis_python, explain, model_array, unit_contact
+from .drivers import PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
+from .errors import ConfigError
+from .results import EventRecord, SimulationResult
+from .terrain import Terrain
+from .vehicle import Vehicle
+
+__all__ = [
+    "simulate",
+    "Event",
+    "LiftOff",
+    "ArticulationLimit",
+    "Stall",
+    "SimulationError",
+    "Model",
+    "METHODS",
+]
+
+#: solve_ivp methods accepted by ``simulate(method=...)``.
+METHODS = ("LSODA", "Radau", "BDF", "RK45", "DOP853", "RK23")
+
+
+class SimulationError(RuntimeError):
+    """The integration failed or produced a non-finite value (message says when and what)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Event:
+    """Base of the events: ``value(model, t, x)`` crosses zero; scipy's ``terminal``/``direction``."""
+
+    terminal: bool = True
+    direction: float = -1.0
+    name = "event"
+
+    def value(self, model: Model, t: float, x: np.ndarray) -> float:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def describe(self, t: float) -> str:
+        return f"{self.name} at t = {t:.6g} s"
+
+
+@dataclass(frozen=True, kw_only=True)
+class LiftOff(Event):
+    """A road wheel (firm) or a track end (soft) loses ground contact: the load margin crosses ``threshold``."""
+
+    threshold: float = 0.0
+    name = "lift-off"
+
+    def value(self, model: Model, t: float, x: np.ndarray) -> float:
+        return model.evaluate(t, x).load_margin - self.threshold
+
+    def describe(self, t: float) -> str:
+        return (f"lift-off at t = {t:.6g} s: a road wheel or track end carries no load; "
+                "the model (no vertical dynamics) is out of its validity")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ArticulationLimit(Event):
+    """|alpha| reaches ``limit`` (rad)."""
+
+    limit: float = 1.2
+    name = "articulation-limit"
+
+    def value(self, model: Model, t: float, x: np.ndarray) -> float:
+        return self.limit - abs(model.effective_state(t, x)[S.ALPHA])
+
+    def describe(self, t: float) -> str:
+        return f"articulation limit |alpha| = {self.limit:g} rad reached at t = {t:.6g} s"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Stall(Event):
+    """The front unit's forward speed drops below ``speed`` (m/s) after ``after`` s."""
+
+    speed: float = 0.01
+    after: float = 0.5
+    name = "stall"
+
+    def value(self, model: Model, t: float, x: np.ndarray) -> float:
+        if t < self.after:
+            return 1.0
+        return x[S.V1X] - self.speed
+
+    def describe(self, t: float) -> str:
+        return f"stall: forward speed below {self.speed:g} m/s at t = {t:.6g} s"
+
+
+class Model:
+    """The assembled model of one run: flat parameters, inputs as functions of (t, x).
+
+    Parameters
+    ----------
+    vehicle, terrain, drive, steer
+        As for :func:`simulate`.
+    gravity : float
+    formulation : str
+    """
+
+    def __init__(self, vehicle: Vehicle, terrain: Terrain, drive: Any, steer: Any,
+                 *, gravity: float = STANDARD_GRAVITY, formulation: str = "consistent") -> None:
+        if not isinstance(vehicle, Vehicle):
+            raise ConfigError(f"vehicle = {vehicle!r}: expected an atvsim.Vehicle")
+        if not isinstance(terrain, Terrain):
+            raise ConfigError(f"terrain = {terrain!r}: expected an atvsim terrain (FirmGround, SoftGround, ...)")
+        if not isinstance(drive, (ThrustDrive, SpeedHold)):
+            raise ConfigError(f"drive = {drive!r}: expected ThrustDrive or SpeedHold")
+        if not isinstance(steer, (PrescribedSteer, SteerMoment, SteerServo)):
+            raise ConfigError(f"steer = {steer!r}: expected PrescribedSteer, SteerMoment or SteerServo")
+        self.vehicle, self.terrain, self.drive, self.steer = vehicle, terrain, drive, steer
+        self.gravity = gravity
+        self.p = model_array(vehicle, terrain, gravity=gravity, formulation=formulation)
+        self.mode = steer.mode
+        self.compiled_terrain = terrain.core_kind is not None
+        self.nfev = 0
+
+    def effective_state(self, t: float, x: np.ndarray) -> np.ndarray:
+        """The state with alpha and its rate taken from the profile in prescribed mode."""
+        if self.mode == S.MODE_PRESCRIBED:
+            x = np.array(x, dtype=float)
+            x[S.ALPHA] = self.steer.alpha.value(t)
+            x[S.DALPHA] = self.steer.alpha.rate(t)
+        return x
+
+    def inputs(self, t: float, x: np.ndarray) -> np.ndarray:
+        """Input vector u at (t, x)."""
+        u = np.zeros(S.N_INPUT)
+        u[S.T1L], u[S.T1R], u[S.T2L], u[S.T2R] = self.drive.thrusts(t, x, self.vehicle, self.terrain, self.gravity)
+        if self.mode == S.MODE_PRESCRIBED:
+            u[S.DDALPHA] = self.steer.alpha.acceleration(t)
+        else:
+            u[S.STEER_MOMENT] = self.steer.steer_moment(t, x)
+        return u
+
+    def solve(self, t: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(effective state, inputs, unknowns z, dx/dt) at (t, x)."""
+        xe = self.effective_state(t, x)
+        u = self.inputs(t, xe)
+        if not np.all(np.isfinite(u)):
+            bad = [n for n, i in INPUT_LABELS if not math.isfinite(u[i])]
+            raise SimulationError(f"non-finite input {', '.join(bad)} at t = {t:.6g} s (state {_named(xe)})")
+        z = np.zeros(S.N_UNKNOWN)
+        dx = np.zeros(S.N_STATE)
+        if self.compiled_terrain:
+            ok = cd.rhs(self.p, xe, u, self.mode, dx, z)
+        else:
+            basis = _basis_python(self.vehicle, self.terrain, xe, self.gravity)
+            if not np.all(np.isfinite(basis)):
+                unit = "front" if not np.all(np.isfinite(basis[:9])) else "rear"
+                raise SimulationError(f"terrain {type(self.terrain).__name__} returned a non-finite ground force "
+                                      f"on the {unit} unit at t = {t:.6g} s (state {_named(xe)})")
+            ok = cd.rhs_from_basis(self.p, xe, u, self.mode, basis, dx, z)
+        self.nfev += 1
+        if not ok:
+            raise SimulationError(f"singular dynamics matrix at t = {t:.6g} s (state {_named(xe)})")
+        dx[S.SPEED_ERROR_INTEGRAL] = self.drive.state_rate(t, xe)
+        return xe, u, z, dx
+
+    def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
+        _, _, _, dx = self.solve(t, x)
+        if not np.all(np.isfinite(dx)):
+            bad = [S.STATE_NAMES[i] for i in range(S.N_STATE) if not math.isfinite(dx[i])]
+            raise SimulationError(f"non-finite derivative of {', '.join(bad)} at t = {t:.6g} s (state {_named(x)})")
+        return dx
+
+    def evaluate(self, t: float, x: np.ndarray) -> Any:
+        """:class:`~atvsim.dynamics.StateSolution` at (t, x)."""
+        xe, u, z, _ = self.solve(t, x)
+        return explain(self.p, xe, u, self.mode, z, vehicle=self.vehicle, terrain=self.terrain)
+
+    def default_initial_state(self) -> np.ndarray:
+        """Start at the origin heading along +x, rolling without slip at the reference speed."""
+        x = np.zeros(S.N_STATE)
+        a0, da0 = self.steer.initial()
+        x[S.ALPHA], x[S.DALPHA] = a0, da0
+        if isinstance(self.drive, SpeedHold):
+            x[S.V1X] = float(self.drive.speed.value(0.0))
+        x[S.W1] = no_slip_yaw_rate(x[S.V1X], a0, da0, self.vehicle.L1H, self.vehicle.L2H)
+        return x
+
+
+INPUT_LABELS = (("thrust front-left", S.T1L), ("thrust front-right", S.T1R), ("thrust rear-left", S.T2L),
+                ("thrust rear-right", S.T2R), ("steer moment", S.STEER_MOMENT), ("alpha acceleration", S.DDALPHA))
+
+
+def _named(x: np.ndarray) -> str:
+    return ", ".join(f"{n}={x[i]:.4g}" for i, n in enumerate(S.STATE_NAMES))
+
+
+def _initial_state(model: Model, x0: Any) -> np.ndarray:
+    base = model.default_initial_state()
+    if x0 is None:
+        return base
+    if isinstance(x0, Mapping):
+        for name, val in x0.items():
+            if name not in S.STATE_NAMES:
+                raise ConfigError(f"x0: unknown state {name!r}; allowed are {', '.join(S.STATE_NAMES)}")
+            base[S.STATE_NAMES.index(name)] = v.real(f"x0.{name}", val)
+        return base
+    arr = np.asarray(x0, dtype=float)
+    if arr.shape != (S.N_STATE,):
+        raise ConfigError(f"x0: expected {S.N_STATE} values ({', '.join(S.STATE_NAMES)}), got shape {arr.shape}")
+    for i, name in enumerate(S.STATE_NAMES):
+        v.real(f"x0.{name}", float(arr[i]))
+    return arr.copy()
+
+
+def simulate(
+    vehicle: Vehicle,
+    terrain: Terrain,
+    drive: Any,
+    steer: Any,
+    t_end: float,
+    *,
+    x0: Mapping[str, float] | Sequence[float] | None = None,
+    dt: float = 0.05,
+    method: str = "LSODA",
+    rtol: float = 1e-6,
+    atol: float = 1e-8,
+    max_step: float = math.inf,
+    events: Sequence[Event] = (LiftOff(),),
+    gravity: float = STANDARD_GRAVITY,
+    formulation: str = "consistent",
+    raise_on_failure: bool = True,
+    progress: Any = None,
+) -> SimulationResult:
+    """Simulate the dynamics from t = 0 to ``t_end``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    terrain : Terrain
+        :class:`~atvsim.terrain.FirmGround`, :class:`~atvsim.terrain.SoftGround` or a user model.
+    drive : ThrustDrive or SpeedHold
+    steer : PrescribedSteer, SteerMoment or SteerServo
+    t_end : float
+        End time, s (> 0).
+    x0 : mapping or sequence, optional
+        Initial state, by name (others default) or as a full vector
+        (:data:`atvsim.core.state.STATE_NAMES`). Default: at the origin along
+        +x, rolling without slip at the drive's reference speed (0 for a thrust drive).
+    dt : float, optional
+        Output interval, s (default 0.05).
+    method : str, optional
+        solve_ivp method (:data:`METHODS`); default ``"LSODA"`` (regularised
+        friction makes the problem mildly stiff).
+    rtol, atol, max_step : float, optional
+        Integrator settings.
+    events : sequence of Event, optional
+        Default: :class:`LiftOff` (terminal). Pass ``()`` for none.
+    gravity : float, optional
+        m/s^2 (default standard gravity).
+    formulation : str, optional
+        ``"consistent"`` (Newton-Euler, the default).
+    raise_on_failure : bool, optional
+        Raise :class:`SimulationError` if the solver fails (default); with False,
+        return what was computed with ``success=False``.
+    progress : callable, optional
+        Called as ``progress(t)`` after each integration segment (for progress bars).
+
+    Returns
+    -------
+    SimulationResult
+    """
+    model = Model(vehicle, terrain, drive, steer, gravity=gravity, formulation=formulation)
+    t_end = v.real("t_end", t_end, gt=0, le=1e7, unit="s")
+    dt = v.real("dt", dt, gt=0, le=t_end, unit="s")
+    if method not in METHODS:
+        raise ConfigError(f"method = {method!r}: expected one of {', '.join(METHODS)}")
+    rtol = v.real("rtol", rtol, gt=0, lt=1, unit="")
+    atol = v.real("atol", atol, gt=0, unit="")
+    if not (isinstance(max_step, (int, float)) and max_step > 0):
+        raise ConfigError(f"max_step = {max_step!r}: expected a number > 0 s")
+    if terrain.regularisation_speed <= 0:
+        raise ConfigError("terrain.regularisation_speed = 0: time simulation needs a value > 0 m/s")
+    for ev in events:
+        if not isinstance(ev, Event):
+            raise ConfigError(f"events: {ev!r} is not an atvsim Event (LiftOff, ArticulationLimit, Stall)")
+    x = _initial_state(model, x0)
+
+    n_out = int(np.floor(t_end / dt + 1e-9)) + 1
+    t_out = np.linspace(0.0, (n_out - 1) * dt, n_out)
+    if t_out[-1] < t_end - 1e-12:
+        t_out = np.append(t_out, t_end)
+    cuts = sorted({0.0, t_end, *(b for b in (*drive.breakpoints(), *steer.breakpoints()) if 0 < b < t_end)})
+
+    ivp_events = []
+    for ev in events:
+        fn = (lambda e: (lambda t, y: e.value(model, t, y)))(ev)
+        fn.terminal = ev.terminal  # type: ignore[attr-defined]
+        fn.direction = ev.direction  # type: ignore[attr-defined]
+        ivp_events.append(fn)
+
+    times: list[np.ndarray] = []
+    states: list[np.ndarray] = []
+    records: list[EventRecord] = []
+    status, message, success = "completed", "completed", True
+    for k in range(len(cuts) - 1):
+        ta, tb = cuts[k], cuts[k + 1]
+        last = k == len(cuts) - 2
+        mask = (t_out >= ta) & ((t_out < tb) | (last & (t_out <= tb)))
+        t_eval = t_out[mask]
+        n_keep = t_eval.size
+        if n_keep == 0 or t_eval[-1] < tb:
+            t_eval = np.append(t_eval, tb)
+        try:
+            sol = solve_ivp(model, (ta, tb), x, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+                            max_step=max_step, events=ivp_events or None)
+        except SimulationError:
+            raise
+        except (ValueError, ZeroDivisionError, FloatingPointError) as exc:
+            raise SimulationError(f"integration failed in [{ta:g}, {tb:g}] s: {exc}") from None
+        for ev, te in zip(events, sol.t_events or []):
+            for tt in te:
+                records.append(EventRecord(ev.name, float(tt), ev.terminal, ev.describe(float(tt))))
+        if sol.status == 0:
+            times.append(sol.t[:n_keep])
+            states.append(sol.y[:, :n_keep])
+            x = sol.y[:, -1].copy()
+            if progress is not None:
+                progress(tb)
+            continue
+        if sol.status == 1:  # a terminal event: keep the outputs before it and the event point
+            hits = [(float(te[0]), ye[0]) for ev, te, ye in zip(events, sol.t_events, sol.y_events)
+                    if ev.terminal and len(te)]
+            t_stop, y_stop = min(hits, key=lambda h: h[0])
+            before = sol.t < t_stop
+            times += [sol.t[before], np.array([t_stop])]
+            states += [sol.y[:, before], np.asarray(y_stop, dtype=float).reshape(-1, 1)]
+            status = "event"
+            message = next(r.message for r in records if r.terminal and r.time == t_stop)
+            break
+        success, status = False, "failed"
+        message = f"solver failed in [{ta:g}, {tb:g}] s: {sol.message}"
+        if raise_on_failure:
+            raise SimulationError(message)
+        times.append(sol.t[:n_keep])  # what was computed before the failure
+        states.append(sol.y[:, :n_keep])
+        break
+    t_all = np.concatenate(times) if times else np.array([0.0])
+    y_all = np.concatenate(states, axis=1) if states else x.reshape(-1, 1)
+    order = np.argsort(t_all, kind="stable")
+    t_all, y_all = t_all[order], y_all[:, order]
+    uniq = np.concatenate([[True], np.diff(t_all) > 0])
+    data = outputs(model, t_all[uniq], y_all[:, uniq])
+    return SimulationResult(data=data, success=success, status=status, message=message, events=records,
+                            vehicle=vehicle, terrain=terrain, drive=drive, steer=steer, nfev=model.nfev)
+
+
+TRACKS = (("L", 1.0), ("R", -1.0))
+
+
+def outputs(model: Model, t: np.ndarray, y: np.ndarray) -> dict[str, np.ndarray]:
+    """Every named time series at the output times ``t`` for states ``y`` (N_STATE, nt)."""
+    veh, p = model.vehicle, model.p
+    nt = t.size
+    cols: dict[str, list[float]] = {}
+
+    def put(name: str, value: float) -> None:
+        cols.setdefault(name, []).append(float(value))
+
+    firm = p[P.TERRAIN_KIND] == P.TERRAIN_FIRM
+    for i in range(nt):
+        xe, u, z, dx = model.solve(float(t[i]), y[:, i])
+        sol = explain(p, xe, u, model.mode, z, vehicle=veh, terrain=model.terrain)
+        v1x, v1y, w1, a, da = xe[S.V1X], xe[S.V1Y], xe[S.W1], xe[S.ALPHA], xe[S.DALPHA]
+        v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, a, da, veh.L1H, veh.L2H)
+        th1 = xe[S.THETA1]
+        th2 = th1 - a
+        put("t_s", t[i])
+        for name, unit in zip(S.STATE_NAMES[:8], ("m", "m", "rad", "rad", "m_s", "m_s", "rad_s", "rad_s")):
+            put(f"{name}_{unit}", xe[S.STATE_NAMES.index(name)])
+        if isinstance(model.drive, SpeedHold):
+            put("speed_error_integral_m", xe[S.SPEED_ERROR_INTEGRAL])
+        put("x2_m", xe[S.X1] - veh.L1H * math.cos(th1) - veh.L2H * math.cos(th2))
+        put("y2_m", xe[S.Y1] - veh.L1H * math.sin(th1) - veh.L2H * math.sin(th2))
+        put("theta2_rad", th2)
+        put("v2x_m_s", v2x)
+        put("v2y_m_s", v2y)
+        put("w2_rad_s", w2)
+        put("dv1x_m_s2", sol.dv1x)
+        put("dv1y_m_s2", sol.dv1y)
+        put("dw1_rad_s2", sol.dw1)
+        put("alpha_acc_rad_s2", sol.ddalpha)
+        for name, idx in (("F1L_N", S.T1L), ("F1R_N", S.T1R), ("F2L_N", S.T2L), ("F2R_N", S.T2R)):
+            put(name, u[idx])
+        put("M_Nm", sol.steer_moment)
+        put("joint_Fx_N", sol.joint_force[0])
+        put("joint_Fy_N", sol.joint_force[1])
+        _, _, _, _, a1x, a1y, a2x, a2y = cd.load_moments(
+            p, v1x, v1y, w1, a, da, sol.dv1x, sol.dv1y, sol.dw1, sol.ddalpha, *sol.joint_force)
+        w2dot = sol.dw1 - sol.ddalpha
+        dv2x, dv2y = a2x + w2 * v2y, a2y - w2 * v2x
+        for unit, (vx, vy, w, dvx, dvy) in enumerate(((v1x, v1y, w1, sol.dv1x, sol.dv1y), (v2x, v2y, w2, dv2x, dv2y))):
+            k = unit + 1
+            put(f"Mx{k}_Nm", sol.Mx[unit])
+            put(f"My{k}_Nm", sol.My[unit])
+            dphi = w + float(side_slip_rate(vx, vy, dvx, dvy))
+            speed = math.hypot(vx, vy)
+            put(f"beta{k}_rad", math.atan2(vy, vx) if speed > 0 else 0.0)
+            put(f"R{k}_m", speed / dphi if dphi != 0 else math.inf)
+            put(f"D{k}_m", -vy / w if w != 0 else (0.0 if vy == 0 else math.copysign(math.inf, -vy)))
+            blk = veh.front if unit == 0 else veh.rear
+            contact = unit_contact(veh, unit, model.gravity)
+            for tag, side in TRACKS:
+                y_j = side * veh.B / 2
+                put(f"phi{k}{tag}_rad", math.atan2(vy, vx - w * y_j) if (vy or vx - w * y_j) else 0.0)
+                if model.compiled_terrain:
+                    cl, cn = model.terrain.coefficients
+                    fx, fy, mz = cg.track_forces(int(p[P.TERRAIN_KIND]), blk.mass, model.gravity, blk.contact_length,
+                                                 float(blk.road_wheels), veh.B, cl, cn, p[P.EPS], vx, vy, w,
+                                                 sol.Mx[unit], sol.My[unit], side)
+                    put(f"res{k}{tag}_Fx_N", fx)
+                    put(f"res{k}{tag}_Fy_N", fy)
+                    put(f"res{k}{tag}_Mz_Nm", mz)
+                if firm:
+                    for kk in range(blk.road_wheels):
+                        put(f"N{k}{tag}_k{kk + 1}_N", cg.firm_wheel_load(
+                            blk.mass, model.gravity, blk.contact_length, float(blk.road_wheels), veh.B,
+                            sol.Mx[unit], sol.My[unit], side, kk))
+                elif model.compiled_terrain:
+                    p0, p1 = cg.soft_pressure(blk.mass, model.gravity, blk.contact_length, veh.B,
+                                              sol.Mx[unit], sol.My[unit], side)
+                    put(f"p{k}{tag}_front_N_m", p0 + p1 * blk.contact_length / 2)
+                    put(f"p{k}{tag}_rear_N_m", p0 - p1 * blk.contact_length / 2)
+            del contact
+        put("dw2_rad_s2", w2dot)
+        put("load_margin", sol.load_margin)
+    return {k: np.asarray(vals) for k, vals in cols.items()}

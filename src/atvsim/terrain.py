@@ -1,0 +1,263 @@
+"""Terrain models: firm ground (loads under road wheels, Coulomb friction) and soft
+ground (uniform pressure, resistance coefficients), and how to add your own.
+
+Each terrain is a frozen, keyword-only dataclass, validated at construction,
+with TOML I/O (``kind = "firm"`` or ``"soft"``). The friction law of both is
+that of :mod:`atvsim.core.ground`: lateral resistance ``c_lat dN sign(s_y)``
+against the local lateral sliding velocity and longitudinal resistance
+``c_lon dN sign(v_x - w y)`` along the track line, with ``sign`` regularised as
+``clip(s / regularisation_speed, -1, 1)``.
+
+Adding a terrain model
+----------------------
+Subclass :class:`Terrain` and implement :meth:`Terrain.unit_forces` (and
+:meth:`Terrain.load_margin` if its loads are not uniform); register it with
+:func:`register_terrain` to make it loadable from TOML. Built-in models run in
+compiled code; a user model runs in the Python reference path of
+:func:`atvsim.simulate`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any, ClassVar
+
+from . import _validate as v
+from .core import ground as cg
+from .core import params as P
+from .errors import ConfigError
+from .io import read_toml, write_text_atomic
+
+__all__ = [
+    "Terrain",
+    "FirmGround",
+    "SoftGround",
+    "UnitContact",
+    "register_terrain",
+    "terrain_from_dict",
+    "load_terrain",
+    "list_terrain_presets",
+    "DEFAULT_REGULARISATION_SPEED",
+]
+
+#: Default half-width of the viscous zone of the regularised sign, m/s.
+DEFAULT_REGULARISATION_SPEED = 0.02
+
+
+@dataclass(frozen=True)
+class UnitContact:
+    """What a terrain model needs to know about one unit's contact.
+
+    Attributes
+    ----------
+    mass : float
+        kg.
+    contact_length : float
+        m.
+    road_wheels : int
+        Per side.
+    gauge : float
+        m.
+    gravity : float
+        m/s^2.
+    """
+
+    mass: float
+    contact_length: float
+    road_wheels: int
+    gauge: float
+    gravity: float
+
+
+@dataclass(frozen=True, kw_only=True)
+class Terrain:
+    """Base class of the terrain models.
+
+    Parameters
+    ----------
+    regularisation_speed : float, optional
+        Half-width (m/s) of the linear zone that replaces sign() near zero
+        sliding velocity: ``sign(s) -> clip(s / regularisation_speed, -1, 1)``.
+        >= 0; 0 is the hard sign (not usable in time simulation). Default 0.02.
+    name, source : str, optional
+        Label and citation.
+    """
+
+    regularisation_speed: float = DEFAULT_REGULARISATION_SPEED
+    name: str = ""
+    source: str = ""
+
+    #: "firm" or "soft" for built-ins; user models set their own.
+    kind: ClassVar[str] = ""
+    #: core code (:data:`atvsim.core.params.TERRAIN_FIRM` / ``TERRAIN_SOFT``), or None for a Python model.
+    core_kind: ClassVar[int | None] = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self,
+            "regularisation_speed",
+            v.real("regularisation_speed", self.regularisation_speed, ge=0, le=1000.0, unit="m/s"),
+        )
+        v.text("name", self.name)
+        v.text("source", self.source)
+
+    @property
+    def coefficients(self) -> tuple[float, float]:
+        """(lateral, longitudinal) resistance coefficients."""
+        raise NotImplementedError  # pragma: no cover - interface
+
+    def unit_forces(
+        self, unit: UnitContact, vx: float, vy: float, w: float, Mx: float, My: float
+    ) -> tuple[float, float, float]:
+        """Ground resistance (Fx, Fy in N, Mz in N m about the CG) on one unit, body frame.
+
+        Must be affine in ``(Mx, My)`` (the roll and pitch moments that set the
+        loads): the dynamics relies on it for its one linear solve.
+        """
+        if self.core_kind is None:
+            raise NotImplementedError(f"{type(self).__name__} must implement unit_forces")  # pragma: no cover
+        cl, cn = self.coefficients
+        return cg.unit_forces(
+            self.core_kind, unit.mass, unit.gravity, unit.contact_length, float(unit.road_wheels),
+            unit.gauge, cl, cn, self.regularisation_speed, vx, vy, w, Mx, My,
+        )
+
+    def load_margin(self, unit: UnitContact, Mx: float, My: float) -> float:
+        """Smallest normal load over the contact divided by the mean load (< 0: lift-off)."""
+        kind = P.TERRAIN_SOFT if self.core_kind is None else self.core_kind
+        return float(cg.unit_min_load_margin(
+            kind, unit.mass, unit.gravity, unit.contact_length, float(unit.road_wheels), unit.gauge, Mx, My
+        ))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The terrain as a dict in the TOML layout (with ``kind``)."""
+        d: dict[str, Any] = {"kind": self.kind}
+        for f in dataclasses.fields(self):
+            val = getattr(self, f.name)
+            if f.name in ("name", "source") and not val:
+                continue
+            d[f.name] = val
+        return d
+
+    def to_toml(self) -> str:
+        """The terrain as TOML text."""
+        lines = []
+        for key, val in self.to_dict().items():
+            lines.append(f"{key} = {val!r}" if not isinstance(val, str) else f'{key} = "{val}"')
+        return "\n".join(lines) + "\n"
+
+    def save(self, path: str | os.PathLike[str], *, force: bool = False) -> Path:
+        """Write the terrain to a TOML file atomically (refuses to overwrite unless ``force``)."""
+        return write_text_atomic(path, self.to_toml(), force=force)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FirmGround(Terrain):
+    """Firm ground: loads concentrated under the road wheels, Coulomb friction (paper (16)-(20)).
+
+    Parameters
+    ----------
+    mu : float
+        Coefficient of lateral friction between track and ground, > 0 (<= 5).
+    f_r : float
+        Coefficient of longitudinal (motion) resistance, >= 0 (<= 5).
+    regularisation_speed, name, source
+        See :class:`Terrain`.
+    """
+
+    mu: float = 0.6
+    f_r: float = 0.06
+    kind: ClassVar[str] = "firm"
+    core_kind: ClassVar[int | None] = P.TERRAIN_FIRM
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        object.__setattr__(self, "mu", v.real("mu", self.mu, gt=0, le=5.0))
+        object.__setattr__(self, "f_r", v.real("f_r", self.f_r, ge=0, le=5.0))
+
+    @property
+    def coefficients(self) -> tuple[float, float]:
+        return self.mu, self.f_r
+
+
+@dataclass(frozen=True, kw_only=True)
+class SoftGround(Terrain):
+    """Soft ground: uniform pressure plus load transfer, resistance coefficients (paper (15), (21)-(25)).
+
+    Parameters
+    ----------
+    eps_steer : float
+        Steer (lateral) resistance coefficient (paper: epsilon_s), > 0 (<= 5).
+    eps_long : float
+        Longitudinal resistance coefficient (paper: epsilon_r), >= 0 (<= 5).
+    regularisation_speed, name, source
+        See :class:`Terrain`.
+    """
+
+    eps_steer: float = 0.6
+    eps_long: float = 0.06
+    kind: ClassVar[str] = "soft"
+    core_kind: ClassVar[int | None] = P.TERRAIN_SOFT
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        object.__setattr__(self, "eps_steer", v.real("eps_steer", self.eps_steer, gt=0, le=5.0))
+        object.__setattr__(self, "eps_long", v.real("eps_long", self.eps_long, ge=0, le=5.0))
+
+    @property
+    def coefficients(self) -> tuple[float, float]:
+        return self.eps_steer, self.eps_long
+
+
+_REGISTRY: dict[str, type[Terrain]] = {"firm": FirmGround, "soft": SoftGround}
+
+
+def register_terrain(kind: str, cls: type[Terrain]) -> None:
+    """Make a terrain class loadable from TOML as ``kind = "<kind>"``."""
+    if not (isinstance(cls, type) and issubclass(cls, Terrain)):
+        raise ConfigError(f"register_terrain: {cls!r} is not a Terrain subclass")
+    _REGISTRY[v.text("kind", kind)] = cls
+
+
+def terrain_from_dict(data: Any, *, where: str = "terrain") -> Terrain:
+    """Build a terrain from a TOML table with a ``kind`` key."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a table with a 'kind' key, got {data!r}")
+    kind = data.get("kind")
+    if kind not in _REGISTRY:
+        raise ConfigError(f"{where}.kind = {kind!r}: expected one of {', '.join(_REGISTRY)}")
+    cls = _REGISTRY[kind]
+    fields = {f.name for f in dataclasses.fields(cls)}
+    v.check_keys(where, data, fields | {"kind"})
+    try:
+        return cls(**{k: val for k, val in data.items() if k != "kind"})
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+
+
+def list_terrain_presets() -> list[str]:
+    """Names of the shipped terrain presets."""
+    files = resources.files("atvsim.presets").joinpath("terrain").iterdir()
+    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+
+
+def load_terrain(path_or_name: str | os.PathLike[str]) -> Terrain:
+    """Load a terrain from a TOML file or a shipped preset (``firm``, ``soft``, ``paper-soft``)."""
+    s = os.fspath(path_or_name)
+    p = Path(s)
+    if not (s.endswith(".toml") or p.exists() or os.sep in s):
+        if s not in list_terrain_presets():
+            raise ConfigError(
+                f"unknown terrain preset {s!r}; available: {', '.join(list_terrain_presets())}, or a TOML file"
+            )
+        ref = resources.files("atvsim.presets").joinpath("terrain", f"{s}.toml")
+        with resources.as_file(ref) as f:
+            return terrain_from_dict(read_toml(f), where=f"terrain preset {s}")
+    data = read_toml(p)
+    if "terrain" in data and len(data) == 1:
+        data = data["terrain"]
+    return terrain_from_dict(data, where=str(p))
