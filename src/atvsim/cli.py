@@ -119,14 +119,88 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .io import check_writable
+    from .scenario import load_scenario
+
+    sc = load_scenario(args.scenario)
+    out = args.out or sc.csv
+    plot = args.plot or sc.plot
+    if out is None:
+        raise ConfigError(f"{args.scenario}: no output; give --out FILE.csv (or .parquet) or [output] csv = ...")
+    if str(out).lower().rsplit(".", 1)[-1] not in ("csv", "parquet", "pq"):
+        raise ConfigError(f"--out {str(out)!r}: unknown format; use .csv or .parquet")
+    check_writable(out, force=args.force)
+    if plot:
+        check_writable(plot, force=args.force)
+    overrides = {}
+    if args.method:
+        overrides["method"] = args.method
+    with _progress(sc.t_end) as bar:
+        res = sc.run(progress=bar, **overrides)
+    res.save(out, force=args.force)
+    print(f"wrote {out} ({res.time.size} rows, t = 0..{res.time[-1]:g} s): {res.message}", file=sys.stderr)
+    for ev in res.events:
+        print(f"event: {ev.message}", file=sys.stderr)
+    if plot:
+        _save_sim_plot(res, str(plot), args.force)
+        print(f"wrote {plot}", file=sys.stderr)
+    return 0
+
+
+class _progress:
+    """A tqdm bar over simulated time that appears only for runs longer than a second."""
+
+    def __init__(self, t_end: float) -> None:
+        self.t_end = t_end
+        self.bar: Any = None
+        self.done = 0.0
+
+    def __enter__(self) -> _progress:
+        from tqdm import tqdm
+
+        self.bar = tqdm(total=self.t_end, unit="s", desc="simulating", delay=1.0, leave=False,
+                        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} s simulated [{elapsed}]")
+        return self
+
+    def __call__(self, t: float) -> None:
+        step = min(t, self.t_end) - self.done
+        if step > 0:
+            self.bar.update(step)
+            self.done += step
+
+    def __exit__(self, *exc: Any) -> None:
+        self.bar.close()
+
+
+def _save_sim_plot(res: Any, path: str, force: bool) -> None:
+    import io as _io
+
+    from .io import atomic_write
+    from .plot import new_figure
+
+    fig, axes = new_figure(2, 2, figsize=(10, 7.5))
+    res.plot(axes=axes)
+    buf = _io.BytesIO()
+    fig.savefig(buf, format="png", dpi=150)
+    atomic_write(path, lambda fh: fh.write(buf.getvalue()), force=force)
+
+
 def _cmd_presets(args: argparse.Namespace) -> int:
     from .vehicle import list_presets, preset
 
+    from .terrain import list_terrain_presets, load_terrain
+
     if args.show:
-        sys.stdout.write(preset(args.show).to_toml())
+        if args.show in list_terrain_presets() and args.show not in list_presets():
+            sys.stdout.write(load_terrain(args.show).to_toml())
+        else:
+            sys.stdout.write(preset(args.show).to_toml())
         return 0
     for name in list_presets():
-        print(f"{name}\t{preset(name).source}")
+        print(f"vehicle\t{name}\t{preset(name).source}")
+    for name in list_terrain_presets():
+        print(f"terrain\t{name}\t{load_terrain(name).source}")
     return 0
 
 
@@ -167,7 +241,18 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--force", action="store_true", help="overwrite existing outputs")
     r.set_defaults(func=_cmd_reproduce)
 
-    ps = sub.add_parser("presets", help="list the shipped vehicle presets")
+    sm = sub.add_parser("simulate", help="run a dynamic scenario (TOML) and write its time series",
+                        description="Simulate the dynamics described by a scenario TOML file (see examples/). "
+                        "Writes every time series as CSV or Parquet; events such as lift-off are reported.")
+    sm.add_argument("scenario", help="scenario TOML file")
+    sm.add_argument("--out", help="CSV or Parquet file (default: [output] csv of the scenario)")
+    sm.add_argument("--plot", help="PNG file with path, speeds, alpha/M and load margin")
+    sm.add_argument("--method", choices=("LSODA", "Radau", "BDF", "RK45", "DOP853", "RK23"),
+                    help="override the scenario's solve_ivp method")
+    sm.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    sm.set_defaults(func=_cmd_simulate)
+
+    ps = sub.add_parser("presets", help="list the shipped vehicle and terrain presets")
     ps.add_argument("--show", metavar="NAME", help="print one preset as TOML")
     ps.set_defaults(func=_cmd_presets)
     return p
@@ -175,6 +260,8 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status (0 ok, 2 bad input, 1 other failure)."""
+    from .simulate import SimulationError
+
     parser = _parser()
     args = parser.parse_args(argv)
     try:
@@ -182,6 +269,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"atvsim {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except SimulationError as exc:
+        print(f"atvsim {args.command}: simulation failed: {exc}", file=sys.stderr)
+        return 1
     except OSError as exc:
         print(f"atvsim {args.command}: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
               file=sys.stderr)

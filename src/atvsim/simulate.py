@@ -139,6 +139,7 @@ class Model:
         self.mode = steer.mode
         self.compiled_terrain = terrain.core_kind is not None
         self.nfev = 0
+        self.progress: Any = None
 
     def effective_state(self, t: float, x: np.ndarray) -> np.ndarray:
         """The state with alpha and its rate taken from the profile in prescribed mode."""
@@ -184,6 +185,8 @@ class Model:
 
     def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
         _, _, _, dx = self.solve(t, x)
+        if self.progress is not None and self.nfev % 64 == 0:
+            self.progress(t)
         if not np.all(np.isfinite(dx)):
             bad = [S.STATE_NAMES[i] for i in range(S.N_STATE) if not math.isfinite(dx[i])]
             raise SimulationError(f"non-finite derivative of {', '.join(bad)} at t = {t:.6g} s (state {_named(x)})")
@@ -282,7 +285,8 @@ def simulate(
         Raise :class:`SimulationError` if the solver fails (default); with False,
         return what was computed with ``success=False``.
     progress : callable, optional
-        Called as ``progress(t)`` after each integration segment (for progress bars).
+        Called as ``progress(t)`` (simulated time, s) every 64 evaluations and at
+        the end, for progress bars.
 
     Returns
     -------
@@ -303,6 +307,7 @@ def simulate(
         if not isinstance(ev, Event):
             raise ConfigError(f"events: {ev!r} is not an atvsim Event (LiftOff, ArticulationLimit, Stall)")
     x = _initial_state(model, x0)
+    model.progress = progress
 
     n_out = int(np.floor(t_end / dt + 1e-9)) + 1
     t_out = np.linspace(0.0, (n_out - 1) * dt, n_out)
@@ -343,8 +348,6 @@ def simulate(
             times.append(sol.t[:n_keep])
             states.append(sol.y[:, :n_keep])
             x = sol.y[:, -1].copy()
-            if progress is not None:
-                progress(tb)
             continue
         if sol.status == 1:  # a terminal event: keep the outputs before it and the event point
             hits = [(float(te[0]), ye[0]) for ev, te, ye in zip(events, sol.t_events, sol.y_events)
@@ -363,6 +366,8 @@ def simulate(
         times.append(sol.t[:n_keep])  # what was computed before the failure
         states.append(sol.y[:, :n_keep])
         break
+    if progress is not None:
+        progress(float(times[-1][-1]) if times and times[-1].size else 0.0)
     t_all = np.concatenate(times) if times else np.array([0.0])
     y_all = np.concatenate(states, axis=1) if states else x.reshape(-1, 1)
     order = np.argsort(t_all, kind="stable")

@@ -1,0 +1,201 @@
+"""Scenario files: one TOML file describing a complete dynamic run.
+
+Layout (every key is checked; unknown keys are rejected with their name)::
+
+    vehicle = "paper-fig5"          # preset, a vehicle TOML path, or a table
+    terrain = "firm"                # preset, a terrain TOML path, or a table
+    t_end = 50.0                    # s
+    dt = 0.05                       # output interval, s
+    method = "LSODA"                # solve_ivp method
+    rtol = 1e-6
+    atol = 1e-8
+
+    [drive]                         # kind = "speed-hold" | "thrust"
+    kind = "speed-hold"
+    speed = 1.0
+
+    [steer]                         # mode = "prescribed" | "moment" | "servo"
+    mode = "prescribed"
+    alpha = { kind = "ramp", start = 0.2618, stop = 0.7854, duration = 10.0 }
+
+    [initial]                       # optional named initial states
+    v1x = 1.0
+
+    [events]                        # optional
+    lift_off = true
+    articulation_limit = 1.2        # rad, or false
+    stall = false                   # speed in m/s, or false
+
+    [output]                        # optional; the command line's --out/--plot win
+    csv = "run.csv"
+    plot = "run.png"
+
+A vehicle or terrain table may name a ``preset`` and override some fields
+(``[vehicle] preset = "paper-fig5"``, ``L2H = 0.7``). Relative input paths
+(vehicle or terrain files, profile CSV files) are relative to the scenario
+file; output paths are relative to the current directory, like ``--out``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import _validate as v
+from .core import state as S
+from .drivers import Drive, Steer, drive_from_dict, steer_from_dict
+from .errors import ConfigError
+from .io import read_toml
+from .results import SimulationResult
+from .simulate import METHODS, ArticulationLimit, Event, LiftOff, Stall, simulate
+from .terrain import Terrain, load_terrain, terrain_from_dict
+from .vehicle import Vehicle, load_vehicle, vehicle_from_dict
+
+__all__ = ["Scenario", "load_scenario", "scenario_from_dict"]
+
+_TOP = {"vehicle", "terrain", "t_end", "dt", "method", "rtol", "atol", "drive", "steer", "initial", "events",
+        "output", "name", "description"}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scenario:
+    """A complete dynamic run; :meth:`run` simulates it.
+
+    Attributes
+    ----------
+    vehicle, terrain, drive, steer
+        The model and its inputs.
+    t_end, dt : float
+        End time and output interval, s.
+    method : str
+    rtol, atol : float
+    initial : dict of str to float
+        Named initial states overriding the defaults.
+    events : tuple of Event
+    csv, plot : pathlib.Path or None
+        Outputs named in the file.
+    name, description : str
+    """
+
+    vehicle: Vehicle
+    terrain: Terrain
+    drive: Drive
+    steer: Steer
+    t_end: float
+    dt: float = 0.05
+    method: str = "LSODA"
+    rtol: float = 1e-6
+    atol: float = 1e-8
+    initial: dict[str, float] = field(default_factory=dict)
+    events: tuple[Event, ...] = (LiftOff(),)
+    csv: Path | None = None
+    plot: Path | None = None
+    name: str = ""
+    description: str = ""
+
+    def run(self, **overrides: Any) -> SimulationResult:
+        """Simulate; keyword arguments override those of :func:`atvsim.simulate`."""
+        kwargs: dict[str, Any] = dict(x0=self.initial or None, dt=self.dt, method=self.method, rtol=self.rtol,
+                                      atol=self.atol, events=self.events)
+        kwargs.update(overrides)
+        return simulate(self.vehicle, self.terrain, self.drive, self.steer, self.t_end, **kwargs)
+
+
+def _resolve_files(obj: Any, base: Path) -> Any:
+    """Make every ``file`` entry (profile CSVs) absolute relative to ``base``."""
+    if isinstance(obj, dict):
+        return {k: (str(base / val) if k == "file" and isinstance(val, str) and not os.path.isabs(val)
+                    else _resolve_files(val, base)) for k, val in obj.items()}
+    return obj
+
+
+def _vehicle(data: Any, base: Path, where: str) -> Vehicle:
+    if isinstance(data, str):
+        path = base / data
+        return load_vehicle(path if (data.endswith(".toml") or os.sep in data) else data)
+    if isinstance(data, dict) and "preset" in data:
+        veh = load_vehicle(v.text(f"{where}.preset", data["preset"]))
+        try:
+            return veh.replace(**{k: val for k, val in data.items() if k != "preset"})
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: {exc}") from None
+    return vehicle_from_dict(data, where=where)
+
+
+def _terrain(data: Any, base: Path, where: str) -> Terrain:
+    if isinstance(data, str):
+        return load_terrain(base / data if (data.endswith(".toml") or os.sep in data) else data)
+    if isinstance(data, dict) and "preset" in data:
+        ter = load_terrain(v.text(f"{where}.preset", data["preset"]))
+        rest = {k: val for k, val in data.items() if k != "preset"}
+        allowed = {f.name for f in dataclasses.fields(ter)}
+        v.check_keys(where, rest, allowed)
+        try:
+            return dataclasses.replace(ter, **rest)
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: {exc}") from None
+    return terrain_from_dict(data, where=where)
+
+
+def _events(data: Any, where: str) -> tuple[Event, ...]:
+    v.check_keys(where, data, {"lift_off", "articulation_limit", "stall"})
+    out: list[Event] = []
+    lift = data.get("lift_off", True)
+    if not isinstance(lift, bool):
+        raise ConfigError(f"{where}.lift_off = {lift!r}: expected true or false")
+    if lift:
+        out.append(LiftOff())
+    lim = data.get("articulation_limit", False)
+    if lim is not False:
+        out.append(ArticulationLimit(limit=v.real(f"{where}.articulation_limit", lim, gt=0, lt=3.141592653589793,
+                                                  unit="rad (or false)")))
+    st = data.get("stall", False)
+    if st is not False:
+        out.append(Stall(speed=v.real(f"{where}.stall", st, gt=0, unit="m/s (or false)")))
+    return tuple(out)
+
+
+def scenario_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] = ".", where: str = "scenario") -> Scenario:
+    """Build a :class:`Scenario` from a parsed TOML table (paths relative to ``base``)."""
+    b = Path(base)
+    v.check_keys(where, data, _TOP, {"vehicle", "terrain", "t_end", "drive", "steer"})
+    data = _resolve_files(data, b)
+    veh = _vehicle(data["vehicle"], b, f"{where}: [vehicle]")
+    ter = _terrain(data["terrain"], b, f"{where}: [terrain]")
+    drive = drive_from_dict(data["drive"], where=f"{where}: [drive]")
+    steer = steer_from_dict(data["steer"], where=f"{where}: [steer]")
+    t_end = v.real(f"{where}: t_end", data["t_end"], gt=0, le=1e7, unit="s")
+    dt = v.real(f"{where}: dt", data.get("dt", 0.05), gt=0, le=t_end, unit="s")
+    method = data.get("method", "LSODA")
+    if method not in METHODS:
+        raise ConfigError(f"{where}: method = {method!r}: expected one of {', '.join(METHODS)}")
+    rtol = v.real(f"{where}: rtol", data.get("rtol", 1e-6), gt=0, lt=1)
+    atol = v.real(f"{where}: atol", data.get("atol", 1e-8), gt=0)
+    initial = data.get("initial", {})
+    v.check_keys(f"{where}: [initial]", initial, set(S.STATE_NAMES))
+    init = {k: v.real(f"{where}: initial.{k}", val) for k, val in initial.items()}
+    events = _events(data.get("events", {}), f"{where}: [events]")
+    out = data.get("output", {})
+    v.check_keys(f"{where}: [output]", out, {"csv", "plot"})
+    csv = Path(v.text(f"{where}: output.csv", out["csv"])) if "csv" in out else None
+    plot = Path(v.text(f"{where}: output.plot", out["plot"])) if "plot" in out else None
+    return Scenario(vehicle=veh, terrain=ter, drive=drive, steer=steer, t_end=t_end, dt=dt, method=method,
+                    rtol=rtol, atol=atol, initial=init, events=events, csv=csv, plot=plot,
+                    name=v.text(f"{where}: name", data.get("name", "")),
+                    description=v.text(f"{where}: description", data.get("description", "")))
+
+
+def load_scenario(path: str | os.PathLike[str]) -> Scenario:
+    """Read a scenario TOML file (see the module docstring for the layout).
+
+    Every error names the file (and the key, the value and what is allowed).
+    """
+    p = Path(path)
+    try:
+        return scenario_from_dict(read_toml(p), base=p.parent, where=str(p))
+    except ConfigError as exc:
+        msg = str(exc)
+        raise ConfigError(msg if str(p) in msg else f"{p}: {msg}") from None
