@@ -9,12 +9,35 @@ Conventions: ISO 8855 (x forward, y left, z up), SI units. See
 from .errors import ConfigError
 from .kinematics import kinematics_table, steady_no_slip
 from .path import KinematicPath, simulate_path
+from .drivers import PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive, ThrustSplit
 from .profiles import Constant, Ramp, Sine, Step, Table, parse_profile
+from .results import SimulationResult
+from .scenario import Scenario, load_scenario
+from .simulate import ArticulationLimit, LiftOff, SimulationError, Stall, simulate
+from .terrain import FirmGround, SoftGround, Terrain, load_terrain
 from .vehicle import Unit, Vehicle, list_presets, load_vehicle, preset
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "ArticulationLimit",
+    "FirmGround",
+    "LiftOff",
+    "PrescribedSteer",
+    "Scenario",
+    "SimulationError",
+    "SimulationResult",
+    "SoftGround",
+    "SpeedHold",
+    "Stall",
+    "SteerMoment",
+    "SteerServo",
+    "Terrain",
+    "ThrustDrive",
+    "ThrustSplit",
+    "load_scenario",
+    "load_terrain",
+    "simulate",
     "ConfigError",
     "Constant",
     "KinematicPath",
