@@ -64,7 +64,8 @@ def test_fig7_radius_decreases_with_alpha():
 def test_reproduce_writes_everything(tmp_path):
     files = reproduce(tmp_path / "out")
     names = sorted(p.name for p in files)
-    assert names == sorted(["fig5.csv", "fig5.png", "fig6.csv", "fig6.png", "fig7.csv", "fig7.png", "REPORT.md"])
+    expected = [f"{n}.{e}" for n in ("fig5", "fig6", "fig7", "steady", "skid") for e in ("csv", "png")]
+    assert names == sorted(expected + ["REPORT.md"])
     for p in files:
         assert p.stat().st_size > 0
     assert (tmp_path / "out" / "fig5.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

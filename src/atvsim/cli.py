@@ -186,6 +186,43 @@ def _save_sim_plot(res: Any, path: str, force: bool) -> None:
     atomic_write(path, lambda fh: fh.write(buf.getvalue()), force=force)
 
 
+def _cmd_steady(args: argparse.Namespace) -> int:
+    from .io import check_writable
+    from .steady import parse_rule, steady_sweep
+    from .terrain import load_terrain
+
+    veh = _vehicle(args.vehicle)
+    terrain = load_terrain(args.terrain)
+    speeds = [_speed_value(s) for s in args.speed.split(",")]
+    for s in speeds:
+        if s <= 0:
+            raise ConfigError(f"--speed {args.speed!r}: steady turning needs speeds > 0 m/s")
+    rule = parse_rule(args.rule)
+    if args.plot:
+        check_writable(args.plot, force=args.force)
+    table = steady_sweep(veh, terrain, _alpha_grid(args.alpha), speeds, rule=rule)
+    if args.format == "json":
+        sys.stdout.write(table.to_json(orient="records", indent=1) + "\n")
+    else:
+        sys.stdout.write(table.to_csv(index=False, float_format="%.10g"))
+    bad = table[~table.converged]
+    for _, r in bad.iterrows():
+        print(f"no steady state at alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s: {r.reason}", file=sys.stderr)
+    if args.plot:
+        import io as _io
+
+        from .io import atomic_write
+        from .plot import new_figure, plot_steady
+
+        fig, axes = new_figure(1, 2, figsize=(11, 4.2))
+        plot_steady(table, axes=axes, label=terrain.name or terrain.kind)
+        buf = _io.BytesIO()
+        fig.savefig(buf, format="png", dpi=200)
+        atomic_write(args.plot, lambda fh: fh.write(buf.getvalue()), force=args.force)
+        print(f"wrote {args.plot}", file=sys.stderr)
+    return 0
+
+
 def _cmd_presets(args: argparse.Namespace) -> int:
     from .vehicle import list_presets, preset
 
@@ -235,7 +272,7 @@ def _parser() -> argparse.ArgumentParser:
     pa.set_defaults(func=_cmd_path)
 
     r = sub.add_parser("reproduce", help="reproduce the paper's figures (PNG, CSV, REPORT.md)")
-    r.add_argument("figure", nargs="?", default="all", choices=("fig5", "fig6", "fig7", "all"))
+    r.add_argument("figure", nargs="?", default="all", choices=("fig5", "fig6", "fig7", "steady", "skid", "all"))
     r.add_argument("--out", required=True, help="output folder")
     r.add_argument("--vehicle", help="preset name or TOML file (default paper-fig5)")
     r.add_argument("--force", action="store_true", help="overwrite existing outputs")
@@ -251,6 +288,21 @@ def _parser() -> argparse.ArgumentParser:
                     help="override the scenario's solve_ivp method")
     sm.add_argument("--force", action="store_true", help="overwrite existing outputs")
     sm.set_defaults(func=_cmd_simulate)
+
+    st = sub.add_parser("steady", help="steady turning with slip vs articulation angle and speed (CSV)",
+                        description="Steady turns (constant alpha and speed, zero accelerations): radii with slip "
+                        "and without, ICR offsets, yaw rate, thrusts (paper naming: F11d front inside, F12d front "
+                        "outside, F21d rear inside, F22d rear outside; inside = left for alpha >= 0), steer moment, "
+                        "power. Rows with converged = False name the reason (lift-off, diverged, thrust sign).")
+    st.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
+    st.add_argument("--terrain", default="firm", help="firm, soft, paper-soft or a terrain TOML file (default firm)")
+    st.add_argument("--alpha", required=True, help="START:STOP:N in rad, or one angle")
+    st.add_argument("--speed", default="1.0", help="front forward speed(s), m/s: V or V1,V2,... (default 1)")
+    st.add_argument("--rule", default="equal", help="thrust rule: equal, or front_share=F[,differential=D]")
+    st.add_argument("--format", choices=("csv", "json"), default="csv")
+    st.add_argument("--plot", help="PNG file: radii with slip vs kinematic, and steer moment")
+    st.add_argument("--force", action="store_true", help="overwrite an existing plot")
+    st.set_defaults(func=_cmd_steady)
 
     ps = sub.add_parser("presets", help="list the shipped vehicle and terrain presets")
     ps.add_argument("--show", metavar="NAME", help="print one preset as TOML")

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover
     from .path import KinematicPath
 
-__all__ = ["plot_path", "plot_simulation", "new_figure"]
+__all__ = ["plot_path", "plot_simulation", "plot_steady", "new_figure"]
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] = (6.4, 4.8)) -> tuple[Any, Any]:
@@ -106,4 +106,48 @@ def plot_simulation(result: Any, axes: Any = None) -> Any:
     for a in ax[1:]:
         a.grid(True, lw=0.3)
         a.legend(fontsize="small")
+    return ax
+
+
+def plot_steady(table: Any, axes: Any = None, *, label: str = "", kinematic: bool = True) -> Any:
+    """Steady turning: radii with slip against the kinematic ones, and the steer moment, vs alpha.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        From :func:`atvsim.steady.steady_sweep`.
+    axes : two Axes, optional
+    label : str, optional
+        Prefix of the legend entries (e.g. the terrain).
+    kinematic : bool, optional
+        Also draw the no-slip radii of Fig. 5 (default True).
+
+    Returns
+    -------
+    numpy.ndarray of Axes
+    """
+    import numpy as np
+
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    ax = np.asarray(axes).ravel()
+    pre = f"{label}, " if label else ""
+    for speed, block in table.groupby("speed_m_s", sort=True):
+        ok = block[block.converged]
+        l1, = ax[0].plot(ok.alpha_rad, ok.R1_m, label=f"{pre}{speed:g} m/s: $R_1$ with slip")
+        ax[0].plot(ok.alpha_rad, ok.R2_m, "--", color=l1.get_color(), label=f"{pre}{speed:g} m/s: $R_2$ with slip")
+        ax[1].plot(ok.alpha_rad, ok.M_Nm, color=l1.get_color(), label=f"{pre}{speed:g} m/s")
+    if kinematic:
+        first = table[table.speed_m_s == table.speed_m_s.iloc[0]]
+        ax[0].plot(first.alpha_rad, first.R1_kin_m, "k:", lw=1.2, label="$R_1$ kinematic (Fig. 5)")
+        ax[0].plot(first.alpha_rad, first.R2_kin_m, color="0.5", ls=":", lw=1.2, label="$R_2$ kinematic")
+    ax[0].set_ylim(0, 12)
+    ax[0].set_ylabel("turning radius / m")
+    ax[1].set_ylabel("steer moment M / (N m)")
+    for a in ax:
+        a.set_xlabel(r"articulation angle $\alpha$ / rad")
+        a.grid(True, lw=0.3)
+        a.legend(fontsize="x-small")
     return ax

@@ -119,10 +119,63 @@ def _plot7(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     return fig
 
 
+def steady_data(vehicle: Vehicle) -> pd.DataFrame:
+    """Steady turns with slip at 1 m/s on firm and soft ground beside the kinematic radii (Fig. 5 extended)."""
+    from ..steady import steady_sweep
+    from ..terrain import load_terrain
+
+    frames = []
+    for name in ("firm", "soft"):
+        df = steady_sweep(vehicle, load_terrain(name), np.linspace(0.05, 0.8, 31), [PAPER_SPEED])
+        df.insert(0, "terrain", name)
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)
+
+
+def _plot_steady(df: pd.DataFrame, vehicle: Vehicle) -> Any:
+    from ..plot import plot_steady
+
+    fig, axes = new_figure(1, 2, figsize=(11, 4.4))
+    for k, (name, block) in enumerate(df.groupby("terrain", sort=False)):
+        plot_steady(block, axes=axes, label=str(name), kinematic=k == 0)
+    fig.suptitle(f"Steady turning with slip at {PAPER_SPEED:g} m/s (firm: mu 0.6, f_r 0.06; "
+                 "soft: eps_steer 0.6, eps_long 0.06)", fontsize="medium")
+    return fig
+
+
+def skid_data(vehicle: Vehicle) -> pd.DataFrame:
+    """Articulated vs skid steering power at the same radius, 1 m/s, firm and soft ground."""
+    from ..steady import skid_comparison
+    from ..terrain import load_terrain
+
+    frames = []
+    for name in ("firm", "soft"):
+        df = skid_comparison(vehicle, load_terrain(name), np.linspace(0.1, 0.8, 15), PAPER_SPEED)
+        df.insert(0, "terrain", name)
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)
+
+
+def _plot_skid(df: pd.DataFrame, vehicle: Vehicle) -> Any:
+    fig, ax = new_figure(1, 1, figsize=(6.4, 4.4))
+    for name, block in df.groupby("terrain", sort=False):
+        ok = block[block.converged_articulated & block.converged_skid]
+        ax.plot(ok.R1_m, ok.power_ratio_skid_over_articulated, "o-", ms=3, label=f"{name} ground")
+    ax.axhline(1.0, color="k", lw=0.6)
+    ax.set_xlabel("turning radius of the front CG $R_1$ / m")
+    ax.set_ylabel("power ratio skid / articulated")
+    ax.set_title(f"Skid vs articulated steering at {PAPER_SPEED:g} m/s", fontsize="medium")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize="small")
+    return fig
+
+
 FIGURES: dict[str, tuple[Callable[[Vehicle], pd.DataFrame], Callable[[pd.DataFrame, Vehicle], Any]]] = {
     "fig5": (fig5_data, _plot5),
     "fig6": (fig6_data, _plot6),
     "fig7": (fig7_data, _plot7),
+    "steady": (steady_data, _plot_steady),
+    "skid": (skid_data, _plot_skid),
 }
 
 
@@ -154,7 +207,7 @@ def report_markdown(vehicle: Vehicle, written: Sequence[str]) -> str:
     sym = vehicle.symbols()
     units = {"m1": "kg", "m2": "kg", "I1z": "kg m^2", "I2z": "kg m^2", "n1": "-", "n2": "-"}
     prows = "\n".join(f"| {k} | {val:.6g} | {units.get(k, 'm')} |" for k, val in sym.items())
-    return f"""# atvsim reproduction of the seed paper's Figs. 5-7
+    return f"""# atvsim reproduction of the seed paper's Figs. 5-7 (and beyond)
 
 Vehicle: `{vehicle.name}`. Source: {vehicle.source}.
 {vehicle.notes}
@@ -170,6 +223,9 @@ Figures written: {', '.join(written)}.
 Fig. 5: steady turning without slip, alpha from 0 to 0.8 rad (radii are infinite at 0).
 Fig. 6: belt speeds that roll each track without slip, front CG speed {PAPER_SPEED:g} m/s,
 alpha from 0 to pi/4; 1 = front / inside, 2 = rear / outside (inside = left for alpha > 0).
+Beyond the paper: `steady` (radii with slip from the steady-turning solver, firm and soft
+ground at {PAPER_SPEED:g} m/s, beside Fig. 5's kinematic curves) and `skid` (power of skid
+steering with the joint locked, over that of articulated steering, at the same radius).
 Fig. 7: no-slip kinematic path, alpha ramps linearly from pi/12 to pi/4 in
 T_alpha = {', '.join(f'{t:g}' for t in FIG7_T_ALPHA)} s and then holds; {FIG7_T_END:g} s simulated at
 {PAPER_SPEED:g} m/s.
@@ -186,7 +242,7 @@ Read off the printed Fig. 5: R1(0.1 rad) is about 11 m and R1/R2 reaches about 1
 
 def reproduce(
     out_dir: str | os.PathLike[str],
-    which: Sequence[str] = ("fig5", "fig6", "fig7"),
+    which: Sequence[str] = ("fig5", "fig6", "fig7", "steady", "skid"),
     *,
     vehicle: Vehicle | None = None,
     force: bool = True,
@@ -198,7 +254,7 @@ def reproduce(
     out_dir : path-like
         Output folder (created if missing).
     which : sequence of str, optional
-        Any of ``fig5``, ``fig6``, ``fig7``.
+        Any of ``fig5``, ``fig6``, ``fig7``, ``steady``, ``skid``.
     vehicle : Vehicle, optional
         Defaults to the preset ``paper-fig5``.
     force : bool, optional

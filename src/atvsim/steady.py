@@ -1,0 +1,456 @@
+"""Steady turning with slip: radii, ICR offsets, thrusts and steer moment vs alpha and speed.
+
+A steady turn holds the articulation angle constant and all body-frame
+velocities constant: both units share one yaw rate and the accelerations
+dv1x, dv1y, dw1 vanish. For a front-unit forward speed ``v`` and an angle
+``alpha`` the unknowns are the side-slip velocity v1y, the yaw rate w and the
+thrust level T (shared by a :class:`~atvsim.drivers.ThrustSplit` rule); the
+steer moment M and the joint force come out of the same linear solve as in the
+time simulation (prescribed-alpha mode, :mod:`atvsim.core.dynamics`). Newton's
+method (finite-difference Jacobian, backtracking) with continuation along
+alpha and v.
+
+Where no steady state exists the result says so, with the reason:
+``"lift-off"`` (a load would be negative), ``"diverged"`` (Newton did not
+converge), ``"thrust sign"`` (the rule would need a negative total thrust,
+i.e. braking to hold the speed).
+
+:func:`skid_steer_turn` turns the same vehicle with the joint locked straight
+(alpha = 0) by a left/right thrust difference, for the articulated-vs-skid
+power comparison.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from . import _validate as v
+from .core import dynamics as cd
+from .core import state as S
+from .core.kinematics import no_slip_yaw_rate, rear_velocity, steady_radii
+from .drivers import ThrustSplit
+from .dynamics import STANDARD_GRAVITY, explain, model_array
+from .errors import ConfigError
+from .kinematics import check_alpha
+from .terrain import Terrain
+from .vehicle import Vehicle
+
+__all__ = ["SteadyState", "steady_turn", "steady_sweep", "skid_steer_turn", "skid_comparison", "STEADY_COLUMNS", "parse_rule"]
+
+#: The documented columns of :func:`steady_sweep` (paper naming for the thrusts, as in Fig. 6:
+#: F11d front inside, F12d front outside, F21d rear inside, F22d rear outside; inside = left for alpha >= 0).
+STEADY_COLUMNS = (
+    "alpha_rad", "speed_m_s", "R1_m", "R2_m", "R1_kin_m", "R2_kin_m", "D1_m", "D2_m", "yaw_rate_rad_s",
+    "F11d_N", "F12d_N", "F21d_N", "F22d_N", "M_Nm", "power_W", "converged",
+    "reason", "v1y_m_s", "beta1_rad", "beta2_rad", "joint_Fx_N", "joint_Fy_N", "min_load_margin",
+    "slip_angle_11_rad", "slip_angle_12_rad", "slip_angle_21_rad", "slip_angle_22_rad",
+    "energy_per_m_J_m", "iterations",
+)
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """One steady operating point (SI units; signed quantities, left/right tracks).
+
+    ``converged`` is False when no steady state was found; ``reason`` says why
+    (``"lift-off"``, ``"diverged"``, ``"thrust sign"``) and the numbers are those
+    of the last iterate (for lift-off: the solution that would need a negative load).
+    """
+
+    alpha: float
+    speed: float
+    converged: bool
+    reason: str
+    v1y: float
+    yaw_rate: float
+    thrusts: tuple[float, float, float, float]
+    steer_moment: float
+    joint_force: tuple[float, float]
+    R1: float
+    R2: float
+    R1_kin: float
+    R2_kin: float
+    D1: float
+    D2: float
+    beta1: float
+    beta2: float
+    min_load_margin: float
+    slip_angles: tuple[float, float, float, float]
+    power: float
+    energy_per_m: float
+    iterations: int
+    residual: float
+
+    def state_vector(self) -> np.ndarray:
+        """The state (:data:`atvsim.core.state.STATE_NAMES`) of this turn, at the origin."""
+        x = np.zeros(S.N_STATE)
+        x[S.ALPHA], x[S.V1X], x[S.V1Y], x[S.W1] = self.alpha, self.speed, self.v1y, self.yaw_rate
+        return x
+
+
+def parse_rule(text: str) -> ThrustSplit:
+    """A thrust rule from ``equal`` or ``front_share=F[,differential=D]``."""
+    s = text.strip()
+    if s == "equal":
+        return ThrustSplit()
+    args: dict[str, float] = {}
+    for part in s.split(","):
+        key, sep, val = part.partition("=")
+        key = key.strip()
+        if not sep or key not in ("front_share", "differential"):
+            raise ConfigError(f"--rule {text!r}: expected 'equal' or front_share=F[,differential=D]")
+        try:
+            args[key] = float(val)
+        except ValueError:
+            raise ConfigError(f"--rule {text!r}: {key} must be a number") from None
+    try:
+        return ThrustSplit(**args)
+    except ConfigError as exc:
+        raise ConfigError(f"--rule {text!r}: {exc}") from None
+
+
+class _Problem:
+    def __init__(self, vehicle: Vehicle, terrain: Terrain, gravity: float) -> None:
+        if terrain.core_kind is None:
+            raise ConfigError("steady_turn: needs a built-in terrain (FirmGround or SoftGround)")
+        if terrain.regularisation_speed <= 0:
+            raise ConfigError("terrain.regularisation_speed = 0: the steady solver needs a value > 0 m/s")
+        self.vehicle, self.terrain, self.gravity = vehicle, terrain, gravity
+        self.p = model_array(vehicle, terrain, gravity=gravity)
+        self.mass = vehicle.m1 + vehicle.m2
+
+    def solve(self, x: np.ndarray, thrusts: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+        u = np.zeros(S.N_INPUT)
+        u[[S.T1L, S.T1R, S.T2L, S.T2R]] = thrusts
+        z = np.zeros(S.N_UNKNOWN)
+        if not cd.solve_unknowns(self.p, x, u, S.MODE_PRESCRIBED, z):
+            raise FloatingPointError("singular dynamics matrix")
+        return z, u
+
+
+def _state(alpha: float, speed: float, v1y: float, w: float) -> np.ndarray:
+    x = np.zeros(S.N_STATE)
+    x[S.ALPHA], x[S.V1X], x[S.V1Y], x[S.W1] = alpha, speed, v1y, w
+    return x
+
+
+def _newton(F: Any, y0: np.ndarray, scale: np.ndarray, tol: float, max_iter: int) -> tuple[np.ndarray, bool, int, float]:
+    y = y0.astype(float).copy()
+    r = F(y)
+    norm = float(np.linalg.norm(r))
+    for it in range(1, max_iter + 1):
+        if norm < tol:
+            return y, True, it - 1, norm
+        J = np.empty((r.size, y.size))
+        for k in range(y.size):
+            h = 1e-7 * scale[k]
+            yp = y.copy()
+            yp[k] += h
+            J[:, k] = (F(yp) - r) / h
+        try:
+            dy = np.linalg.solve(J, -r)
+        except np.linalg.LinAlgError:
+            return y, False, it, norm
+        step = 1.0
+        for _ in range(30):
+            yt = y + step * dy
+            rt = F(yt)
+            nt = float(np.linalg.norm(rt))
+            if np.all(np.isfinite(rt)) and nt < norm * (1 - 1e-4 * step):
+                break
+            step *= 0.5
+        else:
+            return y, False, it, norm
+        y, r, norm = yt, rt, nt
+    return y, norm < tol, max_iter, norm
+
+
+def _finish(prob: _Problem, alpha: float, speed: float, v1y: float, w: float, thrusts: Sequence[float],
+            ok: bool, it: int, res: float, total: float | None) -> SteadyState:
+    veh = prob.vehicle
+    x = _state(alpha, speed, v1y, w)
+    z, u = prob.solve(x, thrusts)
+    sol = explain(prob.p, x, u, S.MODE_PRESCRIBED, z)
+    v2x, v2y, w2 = rear_velocity(speed, v1y, w, alpha, 0.0, veh.L1H, veh.L2H)
+    v1 = math.hypot(speed, v1y)
+    v2 = math.hypot(v2x, v2y)
+    R1k, R2k = steady_radii(alpha, veh.L1H, veh.L2H)
+    half = veh.B / 2
+    line = (speed - w * half, speed + w * half, v2x - w * half, v2x + w * half)  # L, R front; L, R rear
+    power = float(sum(f * s for f, s in zip(thrusts, line)))
+    slip = (math.atan2(v1y, line[0]), math.atan2(v1y, line[1]), math.atan2(v2y, line[2]), math.atan2(v2y, line[3]))
+    reason = ""
+    if not ok:
+        reason = "diverged"
+    elif sol.load_margin < 0:
+        ok, reason = False, "lift-off"
+    elif total is not None and total < 0:
+        ok, reason = False, "thrust sign"
+
+    def ratio(a: float, b: float) -> float:
+        return a / b if b != 0 else (math.inf if a >= 0 else -math.inf)
+
+    return SteadyState(
+        alpha=alpha, speed=speed, converged=ok, reason=reason, v1y=v1y, yaw_rate=w,
+        thrusts=tuple(float(t) for t in thrusts), steer_moment=sol.steer_moment,  # type: ignore[arg-type]
+        joint_force=sol.joint_force, R1=ratio(v1, w), R2=ratio(v2, w2), R1_kin=float(R1k), R2_kin=float(R2k),
+        D1=ratio(-v1y, w) if w else 0.0, D2=ratio(-v2y, w) if w else 0.0,
+        beta1=math.atan2(v1y, speed), beta2=math.atan2(v2y, v2x), min_load_margin=sol.load_margin,
+        slip_angles=slip, power=power, energy_per_m=power / v1 if v1 > 0 else math.inf,
+        iterations=it, residual=res,
+    )
+
+
+def steady_turn(
+    vehicle: Vehicle,
+    terrain: Terrain,
+    alpha: float,
+    speed: float,
+    *,
+    rule: ThrustSplit | None = None,
+    guess: SteadyState | None = None,
+    gravity: float = STANDARD_GRAVITY,
+    tol: float = 1e-10,
+    max_iter: int = 60,
+) -> SteadyState:
+    """Solve one steady turn at articulation angle ``alpha`` (rad) and front forward speed ``speed`` (m/s).
+
+    Parameters
+    ----------
+    vehicle, terrain
+    alpha : float
+        Articulation angle, rad (inside (-pi, pi), short of the jack-knife angle).
+    speed : float
+        Front CG forward speed v1x, m/s (> 0).
+    rule : ThrustSplit, optional
+        How the total thrust is shared (default: equally).
+    guess : SteadyState, optional
+        Starting point (continuation); default: the no-slip kinematic turn.
+    tol : float, optional
+        Residual tolerance on the accelerations, m/s^2 and rad/s^2.
+
+    Returns
+    -------
+    SteadyState
+    """
+    alpha = float(check_alpha(vehicle, alpha))
+    speed = v.real("speed", speed, gt=0, le=100, unit="m/s")
+    rule = rule or ThrustSplit()
+    prob = _Problem(vehicle, terrain, gravity)
+
+    def F(y: np.ndarray) -> np.ndarray:
+        z, _ = prob.solve(_state(alpha, speed, y[0], y[1]), rule.split(y[2]))
+        return np.array([z[S.DV1X], z[S.DV1Y], z[S.DW1] * vehicle.L1])
+
+    w_kin = float(no_slip_yaw_rate(speed, alpha, 0.0, vehicle.L1H, vehicle.L2H))
+    t_res = terrain.coefficients[1] * prob.mass * gravity
+    seeds = []
+    if guess is not None:  # continuation: carry the previous slip over, scaled to this angle and speed
+        w_prev_kin = float(no_slip_yaw_rate(guess.speed, guess.alpha, 0.0, vehicle.L1H, vehicle.L2H))
+        k = w_kin / w_prev_kin if w_prev_kin != 0 else 1.0
+        seeds.append(np.array([guess.v1y * k, guess.yaw_rate * k if w_prev_kin != 0 else w_kin, sum(guess.thrusts)]))
+    seeds.append(np.array([0.0, w_kin, t_res]))
+    scale = np.array([1.0, 1.0, prob.mass * gravity])
+    fallback: SteadyState | None = None
+    for y0 in seeds:
+        st = _attempt(prob, F, alpha, speed, rule, y0, scale, tol, max_iter)
+        if st.converged:
+            return st
+        fallback = fallback if fallback is not None and fallback.reason != "diverged" else st
+    # no valid solution from the seeds: relax to it with the time simulation, then polish
+    y0 = _relax(vehicle, terrain, alpha, speed, rule, gravity)
+    if y0 is None:
+        st = fallback if fallback is not None else _attempt(prob, F, alpha, speed, rule, seeds[-1], scale, tol, 0)
+        return dataclasses.replace(st, converged=False, reason="lift-off") if st.reason == "diverged" and \
+            _relax_lifted(vehicle, terrain, alpha, speed, rule, gravity) else st
+    st = _attempt(prob, F, alpha, speed, rule, y0, scale, tol, max_iter)
+    return st if st.converged or fallback is None else (st if st.reason != "diverged" else fallback)
+
+
+def _attempt(prob: _Problem, F: Any, alpha: float, speed: float, rule: ThrustSplit, y0: np.ndarray,
+             scale: np.ndarray, tol: float, max_iter: int) -> SteadyState:
+    try:
+        y, ok, it, res = _newton(F, y0, scale, tol, max_iter)
+    except FloatingPointError:
+        y, ok, it, res = y0, False, 0, math.inf
+    return _finish(prob, alpha, speed, y[0], y[1], rule.split(y[2]), ok, it, res, y[2])
+
+
+def _relax_run(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
+               gravity: float) -> Any:
+    from .drivers import PrescribedSteer, SpeedHold
+    from .simulate import LiftOff, simulate
+
+    x0 = {"alpha": alpha, "v1x": speed,
+          "w1": float(no_slip_yaw_rate(speed, alpha, 0.0, vehicle.L1H, vehicle.L2H))}
+    return simulate(vehicle, terrain, SpeedHold(speed=speed, split=rule), PrescribedSteer(alpha=alpha),
+                    RELAX_TIME, x0=x0, dt=RELAX_TIME / 10, method="LSODA", rtol=1e-8, atol=1e-10,
+                    events=(LiftOff(),), gravity=gravity, raise_on_failure=False)
+
+
+#: Simulated time (s) of the pseudo-transient relaxation used when Newton's method fails.
+RELAX_TIME = 40.0
+
+
+def _relax(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
+           gravity: float) -> np.ndarray | None:
+    """Pseudo-transient continuation: run the dynamics at constant alpha under a PI speed
+    hold and return its final (v1y, w, T), or None if it lifts off or fails."""
+    res = _relax_run(vehicle, terrain, alpha, speed, rule, gravity)
+    if res.status != "completed":
+        return None
+    T = res["F1L_N"][-1] + res["F1R_N"][-1] + res["F2L_N"][-1] + res["F2R_N"][-1]
+    return np.array([res["v1y_m_s"][-1], res["w1_rad_s"][-1], T])
+
+
+def _relax_lifted(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
+                  gravity: float) -> bool:
+    res = _relax_run(vehicle, terrain, alpha, speed, rule, gravity)
+    return any(e.name == "lift-off" for e in res.events)
+
+
+def steady_sweep(
+    vehicle: Vehicle,
+    terrain: Terrain,
+    alphas: Sequence[float] | np.ndarray,
+    speeds: Sequence[float] | np.ndarray = (1.0,),
+    *,
+    rule: ThrustSplit | None = None,
+    gravity: float = STANDARD_GRAVITY,
+) -> pd.DataFrame:
+    """Steady turns over a grid of angles and speeds, by continuation, as a table.
+
+    For each speed the angles are solved in order of increasing |alpha| from
+    the one closest to zero (each solution seeds the next); the first angle of
+    each speed is seeded by the previous speed's solution there.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`STEADY_COLUMNS` (thrusts and slip angles in the paper's
+        inside/outside naming), one row per (speed, alpha) in the order given.
+    """
+    a = np.asarray(alphas, dtype=float).ravel()
+    sp = np.asarray(speeds, dtype=float).ravel()
+    if a.size == 0 or sp.size == 0:
+        raise ConfigError("steady_sweep: give at least one angle and one speed")
+    check_alpha(vehicle, a)
+    rows = []
+    seed_first: SteadyState | None = None
+    order = np.argsort(np.abs(a), kind="stable")
+    for s in sp:
+        results: dict[int, SteadyState] = {}
+        prev = seed_first
+        last_good: dict[float, SteadyState] = {}
+        for idx in order:
+            sign = 1.0 if a[idx] >= 0 else -1.0
+            g = last_good.get(sign, prev if prev is not None and np.sign(prev.alpha) in (0.0, sign) else None)
+            st = steady_turn(vehicle, terrain, float(a[idx]), float(s), rule=rule, guess=g, gravity=gravity)
+            if not st.converged and st.reason == "diverged" and g is not None:
+                st = steady_turn(vehicle, terrain, float(a[idx]), float(s), rule=rule, gravity=gravity)
+            results[int(idx)] = st
+            if st.reason in ("", "lift-off", "thrust sign"):
+                last_good[sign] = st
+        seed_first = results[int(order[0])]
+        rows += [_row(results[i]) for i in range(a.size)]
+    return pd.DataFrame(rows, columns=list(STEADY_COLUMNS))
+
+
+def _row(st: SteadyState) -> dict[str, Any]:
+    left_inside = st.alpha >= 0
+    fl, fr, rl, rr = st.thrusts
+    sl = st.slip_angles
+    inside = (fl, fr, rl, rr) if left_inside else (fr, fl, rr, rl)
+    slips = sl if left_inside else (sl[1], sl[0], sl[3], sl[2])
+    return {
+        "alpha_rad": st.alpha, "speed_m_s": st.speed, "R1_m": abs(st.R1), "R2_m": abs(st.R2),
+        "R1_kin_m": abs(st.R1_kin), "R2_kin_m": abs(st.R2_kin), "D1_m": st.D1, "D2_m": st.D2,
+        "yaw_rate_rad_s": st.yaw_rate, "F11d_N": inside[0], "F12d_N": inside[1], "F21d_N": inside[2],
+        "F22d_N": inside[3], "M_Nm": st.steer_moment, "power_W": st.power, "converged": st.converged,
+        "reason": st.reason, "v1y_m_s": st.v1y, "beta1_rad": st.beta1, "beta2_rad": st.beta2,
+        "joint_Fx_N": st.joint_force[0], "joint_Fy_N": st.joint_force[1], "min_load_margin": st.min_load_margin,
+        "slip_angle_11_rad": slips[0], "slip_angle_12_rad": slips[1], "slip_angle_21_rad": slips[2],
+        "slip_angle_22_rad": slips[3], "energy_per_m_J_m": st.energy_per_m, "iterations": st.iterations,
+    }
+
+
+def skid_steer_turn(
+    vehicle: Vehicle,
+    terrain: Terrain,
+    radius: float,
+    speed: float,
+    *,
+    guess: tuple[float, float, float, float] | None = None,
+    gravity: float = STANDARD_GRAVITY,
+    tol: float = 1e-10,
+    max_iter: int = 80,
+) -> SteadyState:
+    """Skid steering: the joint locked straight (alpha = 0), turned by a thrust difference.
+
+    Every left track gets ``T/4 - dF/2`` and every right track ``T/4 + dF/2``;
+    the unknowns v1y, w, T, dF make the accelerations vanish with the front CG
+    on a circle of ``radius`` (m, > 0: a left turn) at forward speed ``speed``.
+    A negative thrust is a braking track (its power counts negative: ideal
+    regeneration).
+    """
+    radius = v.real("radius", radius, gt=0, unit="m")
+    speed = v.real("speed", speed, gt=0, le=100, unit="m/s")
+    prob = _Problem(vehicle, terrain, gravity)
+
+    def thrusts(y: np.ndarray) -> tuple[float, float, float, float]:
+        return (y[2] / 4 - y[3] / 2, y[2] / 4 + y[3] / 2, y[2] / 4 - y[3] / 2, y[2] / 4 + y[3] / 2)
+
+    def F(y: np.ndarray) -> np.ndarray:
+        z, _ = prob.solve(_state(0.0, speed, y[0], y[1]), thrusts(y))
+        return np.array([z[S.DV1X], z[S.DV1Y], z[S.DW1] * vehicle.L1,
+                         (math.hypot(speed, y[0]) - radius * y[1]) / radius])
+
+    mg = prob.mass * gravity
+    y0 = np.array(guess if guess is not None else (0.0, speed / radius, terrain.coefficients[1] * mg, 0.1 * mg))
+    try:
+        y, ok, it, res = _newton(F, y0, np.array([1.0, 1.0, mg, mg]), tol, max_iter)
+    except FloatingPointError:
+        y, ok, it, res = y0, False, 0, math.inf
+    return _finish(prob, 0.0, speed, y[0], y[1], thrusts(y), ok, it, res, y[2])
+
+
+def skid_comparison(
+    vehicle: Vehicle, terrain: Terrain, alphas: Sequence[float] | np.ndarray, speed: float = 1.0,
+    *, gravity: float = STANDARD_GRAVITY,
+) -> pd.DataFrame:
+    """Articulated vs skid steering at the same radius and speed.
+
+    For each alpha the articulated steady turn (equal thrusts) gives the front
+    CG radius R1; the same vehicle with the joint locked straight is then
+    skid-steered onto that radius. Columns: ``alpha_rad``, ``R1_m``,
+    ``power_articulated_W``, ``power_skid_W``, ``power_ratio_skid_over_articulated``,
+    ``converged_articulated``, ``converged_skid``.
+    """
+    art = steady_sweep(vehicle, terrain, alphas, [speed], gravity=gravity)
+    rows = []
+    guess = None
+    for _, r in art.iterrows():
+        if not r.converged or not math.isfinite(r.R1_m):
+            rows.append((r.alpha_rad, r.R1_m, r.power_W, math.nan, math.nan, bool(r.converged), False))
+            continue
+        sk = skid_steer_turn(vehicle, terrain, float(r.R1_m), speed, guess=guess, gravity=gravity)
+        if sk.converged:
+            guess = (sk.v1y, sk.yaw_rate, sum(sk.thrusts), sk.thrusts[1] - sk.thrusts[0])
+        ratio = sk.power / r.power_W if sk.converged else math.nan
+        rows.append((r.alpha_rad, r.R1_m, r.power_W, sk.power if sk.converged else math.nan, ratio,
+                     bool(r.converged), sk.converged))
+    return pd.DataFrame(rows, columns=["alpha_rad", "R1_m", "power_articulated_W", "power_skid_W",
+                                       "power_ratio_skid_over_articulated", "converged_articulated",
+                                       "converged_skid"])
+
+
+def as_dict(st: SteadyState) -> dict[str, Any]:
+    """A steady state as a plain dict."""
+    return asdict(st)
