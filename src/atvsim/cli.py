@@ -223,6 +223,27 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweep import load_sweep_spec, run_sweep
+
+    spec = load_sweep_spec(args.sweep)
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers {args.workers}: expected an integer >= 1")
+    print(f"sweep {args.sweep}: {spec.runs} runs ({spec.kind}) in {spec.n_chunks} chunks of {spec.chunk_size}, "
+          f"method {spec.method}", file=sys.stderr)
+    try:
+        report = run_sweep(spec, args.out, scheduler=args.scheduler, workers=args.workers, force=args.force,
+                           progress=not args.no_progress)
+    except KeyboardInterrupt:
+        print(f"interrupted: finished chunks are kept in {args.out}; run the same command to resume",
+              file=sys.stderr)
+        return 130
+    print(report.describe(), file=sys.stderr)
+    print(f"results: {args.out}/parts (Parquet dataset; atvsim.sweep.load_sweep({str(args.out)!r}))",
+          file=sys.stderr)
+    return 0
+
+
 def _cmd_presets(args: argparse.Namespace) -> int:
     from .vehicle import list_presets, preset
 
@@ -284,8 +305,8 @@ def _parser() -> argparse.ArgumentParser:
     sm.add_argument("scenario", help="scenario TOML file")
     sm.add_argument("--out", help="CSV or Parquet file (default: [output] csv of the scenario)")
     sm.add_argument("--plot", help="PNG file with path, speeds, alpha/M and load margin")
-    sm.add_argument("--method", choices=("LSODA", "Radau", "BDF", "RK45", "DOP853", "RK23"),
-                    help="override the scenario's solve_ivp method")
+    sm.add_argument("--method", choices=("LSODA", "Radau", "BDF", "RK45", "DOP853", "RK23", "ros23", "dopri5", "rk4"),
+                    help="override the scenario's method (solve_ivp, or compiled: ros23, dopri5, rk4)")
     sm.add_argument("--force", action="store_true", help="overwrite existing outputs")
     sm.set_defaults(func=_cmd_simulate)
 
@@ -303,6 +324,19 @@ def _parser() -> argparse.ArgumentParser:
     st.add_argument("--plot", help="PNG file: radii with slip vs kinematic, and steer moment")
     st.add_argument("--force", action="store_true", help="overwrite an existing plot")
     st.set_defaults(func=_cmd_steady)
+
+    sw = sub.add_parser("sweep", help="grid or Monte Carlo sweep over parameters, on Dask, resumable",
+                        description="Run a sweep file (see atvsim.sweep): chunks of runs on a Dask cluster (a local "
+                        "one by default), each finished chunk written at once to OUT/parts/*.parquet; running "
+                        "the same command again resumes, computing only the missing chunks.")
+    sw.add_argument("sweep", help="sweep TOML file")
+    sw.add_argument("--out", required=True, help="output folder")
+    sw.add_argument("--scheduler", help="Dask scheduler address (tcp://host:8786), 'local' (default: a local "
+                    "cluster) or 'synchronous' (in this process, no Dask)")
+    sw.add_argument("--workers", type=int, help="worker processes of the local cluster (default: one per core)")
+    sw.add_argument("--force", action="store_true", help="discard a different sweep found in --out")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw.set_defaults(func=_cmd_sweep)
 
     ps = sub.add_parser("presets", help="list the shipped vehicle and terrain presets")
     ps.add_argument("--show", metavar="NAME", help="print one preset as TOML")

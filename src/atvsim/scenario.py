@@ -6,7 +6,7 @@ Layout (every key is checked; unknown keys are rejected with their name)::
     terrain = "firm"                # preset, a terrain TOML path, or a table
     t_end = 50.0                    # s
     dt = 0.05                       # output interval, s
-    method = "LSODA"                # solve_ivp method
+    method = "LSODA"                # solve_ivp method, or compiled: "ros23", "dopri5", "rk4"
     rtol = 1e-6
     atol = 1e-8
 
@@ -45,6 +45,7 @@ from pathlib import Path
 from typing import Any
 
 from . import _validate as v
+from .compiled import COMPILED_METHODS
 from .core import state as S
 from .drivers import Drive, Steer, drive_from_dict, steer_from_dict
 from .errors import ConfigError
@@ -170,8 +171,9 @@ def scenario_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] = "
     t_end = v.real(f"{where}: t_end", data["t_end"], gt=0, le=1e7, unit="s")
     dt = v.real(f"{where}: dt", data.get("dt", 0.05), gt=0, le=t_end, unit="s")
     method = data.get("method", "LSODA")
-    if method not in METHODS:
-        raise ConfigError(f"{where}: method = {method!r}: expected one of {', '.join(METHODS)}")
+    if method not in METHODS and method not in COMPILED_METHODS:
+        raise ConfigError(f"{where}: method = {method!r}: expected one of "
+                          f"{', '.join((*METHODS, *COMPILED_METHODS))}")
     rtol = v.real(f"{where}: rtol", data.get("rtol", 1e-6), gt=0, lt=1)
     atol = v.real(f"{where}: atol", data.get("atol", 1e-8), gt=0)
     initial = data.get("initial", {})

@@ -252,6 +252,8 @@ def simulate(
     formulation: str = "consistent",
     raise_on_failure: bool = True,
     progress: Any = None,
+    h: float = 0.0,
+    max_steps: int = 10_000_000,
 ) -> SimulationResult:
     """Simulate the dynamics from t = 0 to ``t_end``.
 
@@ -271,8 +273,10 @@ def simulate(
     dt : float, optional
         Output interval, s (default 0.05).
     method : str, optional
-        solve_ivp method (:data:`METHODS`); default ``"LSODA"`` (regularised
-        friction makes the problem mildly stiff).
+        A solve_ivp method (:data:`METHODS`; default ``"LSODA"``: regularised
+        friction makes the problem mildly stiff), or a compiled one
+        (:data:`atvsim.compiled.COMPILED_METHODS`: ``"ros23"``, ``"dopri5"``,
+        ``"rk4"``), whose whole time loop runs in compiled code.
     rtol, atol, max_step : float, optional
         Integrator settings.
     events : sequence of Event, optional
@@ -286,7 +290,12 @@ def simulate(
         return what was computed with ``success=False``.
     progress : callable, optional
         Called as ``progress(t)`` (simulated time, s) every 64 evaluations and at
-        the end, for progress bars.
+        the end, for progress bars (solve_ivp methods; compiled ones call it at the end).
+    h : float, optional
+        Compiled methods: the step of ``"rk4"`` (default ``min(dt, 0.001)``), or the
+        first step of the adaptive ones (default 0: chosen), s.
+    max_steps : int, optional
+        Compiled methods: the largest number of steps.
 
     Returns
     -------
@@ -295,8 +304,10 @@ def simulate(
     model = Model(vehicle, terrain, drive, steer, gravity=gravity, formulation=formulation)
     t_end = v.real("t_end", t_end, gt=0, le=1e7, unit="s")
     dt = v.real("dt", dt, gt=0, le=t_end, unit="s")
-    if method not in METHODS:
-        raise ConfigError(f"method = {method!r}: expected one of {', '.join(METHODS)}")
+    from .compiled import COMPILED_METHODS
+
+    if method not in METHODS and method not in COMPILED_METHODS:
+        raise ConfigError(f"method = {method!r}: expected one of {', '.join((*METHODS, *COMPILED_METHODS))}")
     rtol = v.real("rtol", rtol, gt=0, lt=1, unit="")
     atol = v.real("atol", atol, gt=0, unit="")
     if not (isinstance(max_step, (int, float)) and max_step > 0):
@@ -313,6 +324,9 @@ def simulate(
     t_out = np.linspace(0.0, (n_out - 1) * dt, n_out)
     if t_out[-1] < t_end - 1e-12:
         t_out = np.append(t_out, t_end)
+    if method in COMPILED_METHODS:
+        return _simulate_compiled(model, x, t_end, t_out, method, rtol, atol, max_step, events, h, max_steps,
+                                  raise_on_failure, progress)
     cuts = sorted({0.0, t_end, *(b for b in (*drive.breakpoints(), *steer.breakpoints()) if 0 < b < t_end)})
 
     ivp_events = []
@@ -376,6 +390,58 @@ def simulate(
     data = outputs(model, t_all[uniq], y_all[:, uniq])
     return SimulationResult(data=data, success=success, status=status, message=message, events=records,
                             vehicle=vehicle, terrain=terrain, drive=drive, steer=steer, nfev=model.nfev)
+
+
+def _simulate_compiled(model: Model, x: np.ndarray, t_end: float, t_out: np.ndarray, method: str, rtol: float,
+                       atol: float, max_step: float, events: Sequence[Event], h: float, max_steps: int,
+                       raise_on_failure: bool, progress: Any) -> SimulationResult:
+    from . import compiled as cp
+    from .core import integrate as ci
+
+    if not model.compiled_terrain:
+        raise ConfigError(f"method = {method!r}: compiled methods need a built-in terrain (FirmGround, SoftGround); "
+                          f"{type(model.terrain).__name__} runs with a solve_ivp method such as 'LSODA'")
+    h = v.real("h", h, ge=0, unit="s")
+    if method == "rk4" and h == 0:
+        h = min(float(t_out[1] - t_out[0]) if t_out.size > 1 else t_end, 1e-3)
+    if not (isinstance(max_steps, int) and max_steps > 0):
+        raise ConfigError(f"max_steps = {max_steps!r}: expected an integer > 0")
+    c = cp.control_array(model.vehicle, model.terrain, model.drive, model.steer, events, model.gravity)
+    raw = cp.run(model.p, c, x, t_end, t_out, cp.breakpoints_array(model.drive, model.steer), method, rtol, atol,
+                 h, max_step, max_steps)
+    info = raw["info"]
+    records = []
+    by_type = {type(ev): ev for ev in events}
+    kinds = {0: LiftOff, 1: ArticulationLimit, 2: Stall}
+    for k, te, _ in raw["events"]:
+        ev = by_type[kinds[int(k)]]
+        records.append(EventRecord(ev.name, float(te), ev.terminal, ev.describe(float(te))))
+    t_all = t_out[: raw["y"].shape[0]]
+    y_all = raw["y"].T
+    status, message, success = "completed", "completed", True
+    st = int(info[ci.INFO_STATUS])
+    t_reach = float(info[ci.INFO_T])
+    if st == ci.STATUS_EVENT:
+        t_all = np.append(t_all, t_reach)
+        y_all = np.hstack([y_all, raw["x_final"].reshape(-1, 1)])
+        status = "event"
+        message = next((r.message for r in records if r.terminal and r.time == t_reach), "event")
+    elif st == ci.STATUS_FAILED:
+        reason = cp.FAIL_REASONS.get(int(info[ci.INFO_FAIL]), "failure")
+        if int(info[ci.INFO_FAIL]) == ci.FAIL_NONFINITE:
+            reason += f" of {S.STATE_NAMES[int(info[ci.INFO_FAIL_INDEX])]}"
+        message = (f"solver {method!r} failed at t = {t_reach:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason} "
+                   f"(state {_named(raw['x_final'])})")
+        success, status = False, "failed"
+        if raise_on_failure:
+            raise SimulationError(message)
+    if progress is not None:
+        progress(t_reach)
+    model.nfev = int(info[ci.INFO_NFEV])
+    data = outputs(model, t_all, y_all)
+    return SimulationResult(data=data, success=success, status=status, message=message, events=records,
+                            vehicle=model.vehicle, terrain=model.terrain, drive=model.drive, steer=model.steer,
+                            nfev=model.nfev)
 
 
 TRACKS = (("L", 1.0), ("R", -1.0))

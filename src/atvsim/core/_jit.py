@@ -21,8 +21,13 @@ if DISABLED:  # pragma: no cover - exercised by setting the variable
     def jit(func: F) -> F:
         return func
 
+    def jit_parallel(func: F) -> F:
+        return func
+
     def inline(func: F) -> F:
         return func
+
+    prange = range
 
 else:
     import numba
@@ -32,5 +37,11 @@ else:
         """Compile ``func`` in nopython mode with an on-disk cache; ``.py_func`` is the original."""
         return numba.njit(cache=True, fastmath=False)(func)  # type: ignore[no-any-return]
 
+    def jit_parallel(func: F) -> F:
+        """:func:`jit` with ``parallel=True``: ``prange`` loops run on all threads."""
+        return numba.njit(cache=True, parallel=True)(func)  # type: ignore[no-any-return]
+
     def inline(func: F) -> F:
         return register_jitable(func)  # type: ignore[no-any-return]
+
+    prange = numba.prange

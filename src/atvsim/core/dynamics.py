@@ -29,7 +29,7 @@ import numpy as np
 from . import params as P
 from . import state as S
 from ._jit import inline, jit
-from .ground import unit_forces, unit_min_load_margin
+from .ground import track_forces_affine, unit_min_load_margin
 from .kinematics import rear_acceleration, rear_velocity
 
 
@@ -42,22 +42,20 @@ def unit_block(p, unit):
 
 @inline
 def ground_basis(p, unit, vx, vy, w, out, o):
-    """Ground force (Fx, Fy, Mz) of ``unit`` at (Mx, My) = (0, 0), (1, 0), (0, 1), into out[o:o+9].
+    """Ground force (Fx, Fy, Mz) of ``unit`` as an affine function of the load moments, into out[o:o+9].
 
-    The force is affine in the moments (Mx, My) that set the loads, so these
-    three evaluations give it for any loads.
+    ``out[o:o+3]`` is the force at (Mx, My) = (0, 0), ``out[o+3:o+6]`` its
+    derivative with respect to Mx and ``out[o+6:o+9]`` with respect to My
+    (one pass over the contact, :func:`atvsim.core.ground.track_forces_affine`).
     """
     m, _, _, L, _, n = unit_block(p, unit)
     kind = int(p[P.TERRAIN_KIND])
     g, B = p[P.G], p[P.B]
     cl, cn, eps = p[P.C_LAT], p[P.C_LON], p[P.EPS]
-    a = unit_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 0.0, 0.0)
-    b = unit_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 1.0, 0.0)
-    c = unit_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 0.0, 1.0)
-    for i in range(3):
-        out[o + i] = a[i]
-        out[o + 3 + i] = b[i] - a[i]
-        out[o + 6 + i] = c[i] - a[i]
+    a = track_forces_affine(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 1.0)
+    b = track_forces_affine(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, -1.0)
+    for i in range(9):
+        out[o + i] = a[i] + b[i]
 
 
 @inline
@@ -68,13 +66,25 @@ def load_moments(p, v1x, v1y, w1, alpha, dalpha, dv1x, dv1y, dw1, ddalpha, fx, f
     unit, -F rotated into the rear frame on the rear unit). Also returns the
     body accelerations (a1x, a1y, a2x, a2y).
     """
+    return load_moments_cs(p, v1x, v1y, w1, math.cos(alpha), math.sin(alpha), dalpha, dv1x, dv1y, dw1, ddalpha,
+                           fx, fy)
+
+
+@inline
+def load_moments_cs(p, v1x, v1y, w1, ca, sa, dalpha, dv1x, dv1y, dw1, ddalpha, fx, fy):
+    """:func:`load_moments` with ``cos(alpha), sin(alpha)`` given."""
     m1, _, L1H, _, h1, _ = unit_block(p, 0)
     m2, _, L2H, _, h2, _ = unit_block(p, 1)
     hH = p[P.HH]
     a1x = dv1x - w1 * v1y
     a1y = dv1y + w1 * v1x
-    a2x, a2y = rear_acceleration(v1x, v1y, w1, dv1x, dv1y, dw1, alpha, dalpha, ddalpha, L1H, L2H)
-    ca, sa = math.cos(alpha), math.sin(alpha)
+    # rear CG acceleration, eq. (5): the joint's acceleration on the front body, rotated by alpha,
+    # carried to the rear CG (w2 = w1 - dalpha, dw2 = dw1 - ddalpha)
+    ahx = a1x + w1 * w1 * L1H
+    ahy = a1y - dw1 * L1H
+    w2 = w1 - dalpha
+    a2x = ahx * ca - ahy * sa + w2 * w2 * L2H
+    a2y = ahx * sa + ahy * ca - (dw1 - ddalpha) * L2H
     f2x = -(ca * fx - sa * fy)
     f2y = -(sa * fx + ca * fy)
     mx1 = h1 * (-m1 * a1y) + hH * fy
@@ -91,11 +101,17 @@ def residual(p, x, u, z, mode, basis, out):
     Rows: front Newton x, front Newton y, front Euler (about CG1), rear Newton x,
     rear Newton y, rear Euler (about CG2); each ``inertia term - applied forces``.
     """
+    residual_cs(p, x, u, z, mode, basis, math.cos(x[S.ALPHA]), math.sin(x[S.ALPHA]), out)
+
+
+@inline
+def residual_cs(p, x, u, z, mode, basis, ca, sa, out):
+    """:func:`residual` with ``cos(alpha), sin(alpha)`` given."""
     m1, I1, L1H, _, _, _ = unit_block(p, 0)
     m2, I2, L2H, _, _, _ = unit_block(p, 1)
     hb = 0.5 * p[P.B]
     v1x, v1y, w1 = x[S.V1X], x[S.V1Y], x[S.W1]
-    alpha, dalpha = x[S.ALPHA], x[S.DALPHA]
+    dalpha = x[S.DALPHA]
     dv1x, dv1y, dw1 = z[S.DV1X], z[S.DV1Y], z[S.DW1]
     if mode == S.MODE_PRESCRIBED:
         ddalpha = u[S.DDALPHA]
@@ -104,10 +120,9 @@ def residual(p, x, u, z, mode, basis, out):
         ddalpha = z[S.DDALPHA_OR_M]
         msteer = u[S.STEER_MOMENT]
     fx, fy = z[S.JOINT_FX], z[S.JOINT_FY]
-    mx1, my1, mx2, my2, a1x, a1y, a2x, a2y = load_moments(
-        p, v1x, v1y, w1, alpha, dalpha, dv1x, dv1y, dw1, ddalpha, fx, fy
+    mx1, my1, mx2, my2, a1x, a1y, a2x, a2y = load_moments_cs(
+        p, v1x, v1y, w1, ca, sa, dalpha, dv1x, dv1y, dw1, ddalpha, fx, fy
     )
-    ca, sa = math.cos(alpha), math.sin(alpha)
     f2x = -(ca * fx - sa * fy)
     f2y = -(sa * fx + ca * fy)
     g1x = basis[0] + mx1 * basis[3] + my1 * basis[6]
@@ -169,21 +184,50 @@ def fill_basis(p, x, basis):
 @inline
 def solve_unknowns_from_basis(p, x, u, mode, basis, z):
     """Solve the affine residual for ``z`` (6); returns False if singular."""
-    A = np.empty((S.N_UNKNOWN, S.N_UNKNOWN))
-    r0 = np.empty(S.N_UNKNOWN)
-    r1 = np.empty(S.N_UNKNOWN)
-    for i in range(S.N_UNKNOWN):
+    ws = np.empty(WORKSPACE_SIZE)
+    return solve_unknowns_ws(p, x, u, mode, basis, z, ws)
+
+
+#: Scratch floats needed by :func:`solve_unknowns_ws` (after an 18-float ground basis).
+WORKSPACE_SIZE = 36 + 12
+
+
+@inline
+def solve_unknowns_ws(p, x, u, mode, basis, z, ws):
+    """:func:`solve_unknowns_from_basis` with caller-owned scratch ``ws`` (WORKSPACE_SIZE floats).
+
+    The residual is affine in ``z``: its value at 0 and its six columns give
+    the 6x6 system (cos and sin of alpha computed once).
+    """
+    n = S.N_UNKNOWN
+    A = ws[0:36].reshape((n, n))
+    r0 = ws[36:42]
+    r1 = ws[42:48]
+    ca = math.cos(x[S.ALPHA])
+    sa = math.sin(x[S.ALPHA])
+    for i in range(n):
         z[i] = 0.0
-    residual(p, x, u, z, mode, basis, r0)
-    for k in range(S.N_UNKNOWN):
+    residual_cs(p, x, u, z, mode, basis, ca, sa, r0)
+    for k in range(n):
         z[k] = 1.0
-        residual(p, x, u, z, mode, basis, r1)
+        residual_cs(p, x, u, z, mode, basis, ca, sa, r1)
         z[k] = 0.0
-        for i in range(S.N_UNKNOWN):
+        for i in range(n):
             A[i, k] = r1[i] - r0[i]
-    for i in range(S.N_UNKNOWN):
+    for i in range(n):
         z[i] = -r0[i]
-    return solve_small(A, z, S.N_UNKNOWN)
+    return solve_small(A, z, n)
+
+
+@inline
+def rhs_ws(p, x, u, mode, dx, z, ws):
+    """:func:`rhs` with caller-owned scratch ``ws`` (18 + WORKSPACE_SIZE floats); no allocation."""
+    basis = ws[0:18]
+    fill_basis(p, x, basis)
+    ok = solve_unknowns_ws(p, x, u, mode, basis, z, ws[18:])
+    state_derivative(p, x, u, mode, z, dx)
+    dx[S.SPEED_ERROR_INTEGRAL] = 0.0
+    return ok
 
 
 @jit

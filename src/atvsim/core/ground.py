@@ -168,6 +168,57 @@ def track_forces(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, Mx, My, side
 
 
 @inline
+def track_forces_affine(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, side):
+    """:func:`track_forces` as an affine function of the load moments, in one pass.
+
+    The force is affine in (Mx, My): ``F(Mx, My) = F0 + Mx FMx + My FMy``.
+
+    Returns
+    -------
+    tuple of 9 floats
+        ``F0`` (Fx, Fy, Mz), then ``FMx`` and ``FMy`` (per N m).
+    """
+    y = 0.5 * B * side
+    lon = sat(vx - w * y, eps)
+    if kind == 0:
+        a0 = a1 = a2 = 0.0
+        b0 = b1 = b2 = 0.0
+        d0 = d1 = d2 = 0.0
+        nn = int(n + 0.5)
+        n0 = m * g / (2.0 * n)
+        nx = side / (n * B)
+        s2 = 2.0 * firm_sum_x2(L, n)
+        for k in range(nn):
+            x = 0.5 * L - k * L / (n - 1.0)
+            ny = x / s2
+            ly = -c_lat * sat(vy + w * x, eps)  # lateral force per unit load
+            lx = -c_lon * lon
+            lz = x * ly - y * lx
+            a0 += n0 * lx
+            a1 += n0 * ly
+            a2 += n0 * lz
+            b0 += nx * lx
+            b1 += nx * ly
+            b2 += nx * lz
+            d0 += ny * lx
+            d1 += ny * ly
+            d2 += ny * lz
+        return a0, a1, a2, b0, b1, b2, d0, d1, d2
+    i0, i1, i2 = sign_moments(vy, w, eps, -0.5 * L, 0.5 * L)
+    # p0 = m g/(2L) + side Mx/(L B), p1 = 6 My / L^3
+    q0 = m * g / (2.0 * L)
+    qx = side / (L * B)
+    qy = 6.0 / (L * L * L)
+    fx0 = -c_lon * L * lon  # per unit p0
+    # per unit p0: Fx = fx0, Fy = -c_lat i0, Mz = -c_lat i1 - y fx0; per unit p1: Fy = -c_lat i1, Mz = -c_lat i2
+    e0x, e0y, e0z = fx0, -c_lat * i0, -c_lat * i1 - y * fx0
+    e1y, e1z = -c_lat * i1, -c_lat * i2
+    return (q0 * e0x, q0 * e0y, q0 * e0z,
+            qx * e0x, qx * e0y, qx * e0z,
+            0.0, qy * e1y, qy * e1z)
+
+
+@inline
 def unit_forces(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, Mx, My):
     """Total ground resistance (Fx, Fy, Mz) on a unit: the sum over its two tracks."""
     ax, ay, az = track_forces(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, Mx, My, 1.0)

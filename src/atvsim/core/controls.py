@@ -1,0 +1,230 @@
+"""Drivers and steering in compiled form: the flat control array and the inputs it gives.
+
+The outer layer (:func:`atvsim.compiled.control_array`) packs a drive, a steer
+and the events into one float64 array ``c``; :func:`full_rhs` evaluates the
+inputs from it and the dynamics of :mod:`atvsim.core.dynamics`, all inside
+compiled code. Layout (named positions below, never bare indices):
+
+- header: drive and steer kinds, gains, limits, the offset of every profile;
+- profiles, each at its offset ``o``: ``c[o]`` kind (0 piecewise linear,
+  1 sine); piecewise linear: ``c[o+1] = n`` knots, times ``c[o+2:o+2+n]``,
+  values ``c[o+2+n:o+2+2n]`` (held before the first and after the last knot,
+  right-continuous: the same law as :class:`atvsim.profiles.Table`); sine:
+  amplitude, period, offset, phase at ``c[o+1:o+5]``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from . import params as P
+from . import state as S
+from ._jit import inline
+from .dynamics import WORKSPACE_SIZE, load_moments, rhs_ws, unit_block
+from .ground import unit_min_load_margin
+from .kinematics import rear_velocity
+
+# header positions
+DRIVE_KIND = 0  #: 0 four thrust profiles, 1 PI speed hold
+STEER_KIND = 1  #: 0 prescribed alpha, 1 steer-moment profile, 2 servo
+KP = 2  #: speed-hold proportional gain, N/(m/s)
+KI = 3  #: speed-hold integral gain, N/m
+FEEDFORWARD = 4  #: speed-hold feedforward thrust, N (0 without)
+MAX_THRUST = 5  #: speed-hold total-thrust limit, N
+FRONT_SHARE = 6  #: thrust split: fraction on the front unit
+DIFFERENTIAL = 7  #: thrust split: left/right differential
+SERVO_KP = 8  #: servo stiffness, N m/rad
+SERVO_KD = 9  #: servo damping, N m s/rad
+SERVO_MAX_MOMENT = 10  #: servo moment limit, N m
+SERVO_MAX_ANGLE = 11  #: servo reference-angle limit, rad
+OFF_FL = 12  #: offset of the front-left thrust profile (thrust drive)
+OFF_FR = 13
+OFF_RL = 14
+OFF_RR = 15
+OFF_SPEED = 16  #: offset of the reference-speed profile (speed hold)
+OFF_STEER = 17  #: offset of the alpha (prescribed, servo) or moment profile
+# events, each block: on (1/0), terminal (1/0), direction (-1 falling, +1 rising, 0 both), parameters
+EV_LIFT_ON = 18  #: lift-off: the load margin crosses the threshold
+EV_LIFT_TERMINAL = 19
+EV_LIFT_DIRECTION = 20
+EV_LIFT_THRESHOLD = 21
+EV_ART_ON = 22  #: articulation limit: |alpha| reaches the limit
+EV_ART_TERMINAL = 23
+EV_ART_DIRECTION = 24
+EV_ART_LIMIT = 25
+EV_STALL_ON = 26  #: stall: v1x falls below the speed after a delay
+EV_STALL_TERMINAL = 27
+EV_STALL_DIRECTION = 28
+EV_STALL_SPEED = 29
+EV_STALL_AFTER = 30
+HEADER_SIZE = 31
+
+N_EVENTS = 3
+EVENT_LIFT_OFF = 0
+EVENT_ARTICULATION_LIMIT = 1
+EVENT_STALL = 2
+EVENT_BASE = (EV_LIFT_ON, EV_ART_ON, EV_STALL_ON)  #: first slot of each event's block
+
+PROFILE_PWL = 0
+PROFILE_SINE = 1
+
+DRIVE_THRUST = 0
+DRIVE_SPEED_HOLD = 1
+STEER_PRESCRIBED = 0
+STEER_MOMENT = 1
+STEER_SERVO = 2
+
+
+@inline
+def profile_at(c, o, t):
+    """(value, first derivative, second derivative) at time ``t`` of the profile stored at offset ``o``."""
+    kind = int(c[o])
+    if kind == PROFILE_SINE:
+        amp, period, off, phase = c[o + 1], c[o + 2], c[o + 3], c[o + 4]
+        w = 2.0 * math.pi / period
+        arg = w * t + phase
+        return off + amp * math.sin(arg), amp * w * math.cos(arg), -amp * w * w * math.sin(arg)
+    n = int(c[o + 1])
+    ot = o + 2
+    ov = o + 2 + n
+    # i = number of knots <= t, minus 1 (bisect_right)
+    lo, hi = 0, n
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if t < c[ot + mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    i = lo - 1
+    if i < 0:
+        return c[ov], 0.0, 0.0
+    if i >= n - 1:
+        return c[ov + n - 1], 0.0, 0.0
+    dt = c[ot + i + 1] - c[ot + i]
+    slope = (c[ov + i + 1] - c[ov + i]) / dt if dt > 0.0 else 0.0
+    return c[ov + i] + slope * (t - c[ot + i]), slope, 0.0
+
+
+@inline
+def effective_state(c, t, x, xe):
+    """Copy ``x`` into ``xe`` with alpha and its rate from the profile when alpha is prescribed."""
+    for i in range(S.N_STATE):
+        xe[i] = x[i]
+    if int(c[STEER_KIND]) == STEER_PRESCRIBED:
+        a, da, _ = profile_at(c, int(c[OFF_STEER]), t)
+        xe[S.ALPHA] = a
+        xe[S.DALPHA] = da
+
+
+@inline
+def inputs(p, c, t, xe, u):
+    """Fill the input vector ``u`` at time ``t`` and effective state ``xe``; returns the speed-error rate."""
+    rate = 0.0
+    if int(c[DRIVE_KIND]) == DRIVE_THRUST:
+        u[S.T1L] = profile_at(c, int(c[OFF_FL]), t)[0]
+        u[S.T1R] = profile_at(c, int(c[OFF_FR]), t)[0]
+        u[S.T2L] = profile_at(c, int(c[OFF_RL]), t)[0]
+        u[S.T2R] = profile_at(c, int(c[OFF_RR]), t)[0]
+    else:
+        ref = profile_at(c, int(c[OFF_SPEED]), t)[0]
+        e = ref - xe[S.V1X]
+        rate = e
+        total = c[KP] * e + c[KI] * xe[S.SPEED_ERROR_INTEGRAL] + c[FEEDFORWARD]
+        mt = c[MAX_THRUST]
+        total = min(max(total, -mt), mt)
+        f = total * c[FRONT_SHARE]
+        r = total - f
+        d = c[DIFFERENTIAL]
+        u[S.T1L] = f * (1.0 - d) / 2.0
+        u[S.T1R] = f * (1.0 + d) / 2.0
+        u[S.T2L] = r * (1.0 - d) / 2.0
+        u[S.T2R] = r * (1.0 + d) / 2.0
+    sk = int(c[STEER_KIND])
+    u[S.STEER_MOMENT] = 0.0
+    u[S.DDALPHA] = 0.0
+    if sk == STEER_PRESCRIBED:
+        u[S.DDALPHA] = profile_at(c, int(c[OFF_STEER]), t)[2]
+    elif sk == STEER_MOMENT:
+        u[S.STEER_MOMENT] = profile_at(c, int(c[OFF_STEER]), t)[0]
+    else:
+        ref, dref, _ = profile_at(c, int(c[OFF_STEER]), t)
+        lim = c[SERVO_MAX_ANGLE]
+        if abs(ref) >= lim:
+            ref = math.copysign(lim, ref)
+            dref = 0.0
+        m = c[SERVO_KP] * (ref - xe[S.ALPHA]) + c[SERVO_KD] * (dref - xe[S.DALPHA])
+        mm = c[SERVO_MAX_MOMENT]
+        u[S.STEER_MOMENT] = min(max(m, -mm), mm)
+    return rate
+
+
+@inline
+def mode_of(c):
+    """Steering mode of the dynamics (MODE_PRESCRIBED or MODE_MOMENT)."""
+    return S.MODE_PRESCRIBED if int(c[STEER_KIND]) == STEER_PRESCRIBED else S.MODE_MOMENT
+
+
+@inline
+def full_rhs(p, c, t, x, xe, u, z, dx, ws):
+    """dx/dt at (t, x) with the inputs of ``c``; also fills xe, u, z. Returns False if singular.
+
+    ``ws`` is scratch space of :data:`RHS_WORKSPACE` floats.
+    """
+    effective_state(c, t, x, xe)
+    rate = inputs(p, c, t, xe, u)
+    ok = rhs_ws(p, xe, u, mode_of(c), dx, z, ws)
+    dx[S.SPEED_ERROR_INTEGRAL] = rate
+    return ok
+
+
+#: Scratch floats :func:`full_rhs` needs.
+RHS_WORKSPACE = 18 + WORKSPACE_SIZE
+
+
+@inline
+def load_margin(p, c, xe, u, z):
+    """Smallest normal load relative to its unit's mean (< 0: lift-off), from a solved state."""
+    if mode_of(c) == S.MODE_PRESCRIBED:
+        ddalpha = u[S.DDALPHA]
+    else:
+        ddalpha = z[S.DDALPHA_OR_M]
+    mx1, my1, mx2, my2, _, _, _, _ = load_moments(
+        p, xe[S.V1X], xe[S.V1Y], xe[S.W1], xe[S.ALPHA], xe[S.DALPHA],
+        z[S.DV1X], z[S.DV1Y], z[S.DW1], ddalpha, z[S.JOINT_FX], z[S.JOINT_FY],
+    )
+    kind = int(p[P.TERRAIN_KIND])
+    m1, _, _, L1, _, n1 = unit_block(p, 0)
+    m2, _, _, L2, _, n2 = unit_block(p, 1)
+    a = unit_min_load_margin(kind, m1, p[P.G], L1, n1, p[P.B], mx1, my1)
+    b = unit_min_load_margin(kind, m2, p[P.G], L2, n2, p[P.B], mx2, my2)
+    return min(a, b)
+
+
+@inline
+def steer_moment_of(c, u, z):
+    """The steer moment acting (solved in prescribed mode, the input otherwise), N m."""
+    if mode_of(c) == S.MODE_PRESCRIBED:
+        return z[S.DDALPHA_OR_M]
+    return u[S.STEER_MOMENT]
+
+
+@inline
+def track_power(p, xe, u):
+    """Sum over the four tracks of thrust x track-line forward speed, W."""
+    hb = 0.5 * p[P.B]
+    v1x, w1 = xe[S.V1X], xe[S.W1]
+    v2x, _, w2 = rear_velocity(v1x, xe[S.V1Y], w1, xe[S.ALPHA], xe[S.DALPHA], p[P.L1H], p[P.L2H])
+    return (u[S.T1L] * (v1x - w1 * hb) + u[S.T1R] * (v1x + w1 * hb)
+            + u[S.T2L] * (v2x - w2 * hb) + u[S.T2R] * (v2x + w2 * hb))
+
+
+@inline
+def event_value(p, c, k, t, xe, u, z):
+    """Value of event ``k`` (crosses zero at the event)."""
+    if k == EVENT_LIFT_OFF:
+        return load_margin(p, c, xe, u, z) - c[EV_LIFT_THRESHOLD]
+    if k == EVENT_ARTICULATION_LIMIT:
+        return c[EV_ART_LIMIT] - abs(xe[S.ALPHA])
+    if t < c[EV_STALL_AFTER]:
+        return 1.0
+    return xe[S.V1X] - c[EV_STALL_SPEED]

@@ -1,0 +1,482 @@
+"""Sweeps: grids and Monte Carlo over model parameters, in chunks, on Dask, resumable.
+
+A sweep file (TOML)::
+
+    scenario = "fig7-ramp-firm.toml"    # a scenario file (relative to this file), or a [scenario] table
+    [sweep]
+    kind = "grid"                       # "grid" or "monte-carlo"
+    chunk_size = 200                    # runs per chunk (a chunk is one Dask task)
+    method = "ros23"                    # compiled method; rtol, atol, h as in atvsim.simulate
+    runs = 10000                        # monte-carlo only
+    seed = 1                            # monte-carlo only
+    [parameters]                        # parameter paths as in atvsim.batch
+    "vehicle.L2H" = [0.5, 0.6, 0.7]                     # grid: the values
+    "terrain.mu" = { start = 0.3, stop = 0.9, num = 4 } # grid: evenly spaced
+    # monte-carlo: { distribution = "uniform", low = , high = } | "normal" (mean, std)
+    #              | "lognormal" (mean, sigma of the log) | "choice" (values = [...])
+
+A grid runs the Cartesian product (the last parameter varies fastest). Monte
+Carlo draws every chunk's samples from ``numpy.random.default_rng([seed,
+chunk])``, so a chunk's runs do not depend on which worker runs it or when.
+
+Output folder: ``manifest.json`` (what the sweep is, with a hash of its
+specification) and ``parts/chunk-NNNNNN.parquet``, one file per finished chunk,
+written atomically as soon as the chunk arrives. Together the parts are a
+Parquet dataset (``pandas.read_parquet(out / "parts")`` or :func:`load_sweep`).
+Running the same sweep into the same folder again computes only the chunks
+that are missing: an interrupted sweep or a lost worker loses no finished
+chunk. The driver keeps a bounded window of chunks in flight and only
+per-chunk counts in memory.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import sys
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from . import _validate as v
+from .compiled import COMPILED_METHODS
+from .errors import ConfigError
+from .io import atomic_write, read_toml, write_text_atomic
+from .scenario import Scenario, load_scenario, scenario_from_dict
+
+__all__ = ["SweepSpec", "SweepReport", "load_sweep_spec", "sweep_spec_from_dict", "run_sweep", "load_sweep",
+           "chunk_parameters", "run_chunk"]
+
+_DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "lognormal": ("mean", "sigma"),
+                  "choice": ("values",)}
+
+
+@dataclass(frozen=True, kw_only=True)
+class SweepSpec:
+    """A parsed sweep: the base scenario, the parameters, the solver and the chunking.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    kind : str
+        ``"grid"`` or ``"monte-carlo"``.
+    parameters : dict
+        Path -> grid values (tuple) or distribution (dict).
+    runs : int
+        Number of runs.
+    chunk_size : int
+    seed : int
+    method : str
+    rtol, atol, h : float
+    source : str
+        Canonical text of the specification (hashed into the manifest).
+    """
+
+    scenario: Scenario
+    kind: str
+    parameters: dict[str, Any]
+    runs: int
+    chunk_size: int
+    seed: int = 0
+    method: str = "ros23"
+    rtol: float = 1e-6
+    atol: float = 1e-8
+    h: float = 0.0
+    source: str = ""
+
+    @property
+    def n_chunks(self) -> int:
+        return (self.runs + self.chunk_size - 1) // self.chunk_size
+
+    @property
+    def spec_hash(self) -> str:
+        return hashlib.sha256(self.source.encode()).hexdigest()[:16]
+
+
+def _grid_values(key: str, val: Any, where: str) -> tuple[float, ...]:
+    if isinstance(val, list):
+        if not val:
+            raise ConfigError(f"{where}: [parameters] {key!r} = []: give at least one value")
+        return tuple(v.real(f"{where}: [parameters] {key}[{i}]", x) for i, x in enumerate(val))
+    if isinstance(val, dict):
+        v.check_keys(f"{where}: [parameters] {key!r}", val, {"start", "stop", "num"}, {"start", "stop", "num"})
+        start = v.real(f"{where}: [parameters] {key}.start", val["start"])
+        stop = v.real(f"{where}: [parameters] {key}.stop", val["stop"])
+        num = v.integer(f"{where}: [parameters] {key}.num", val["num"], ge=1, le=10_000_000)
+        return tuple(float(x) for x in np.linspace(start, stop, num))
+    raise ConfigError(f"{where}: [parameters] {key!r} = {val!r}: a grid takes a list of values or "
+                      "{ start, stop, num }")
+
+
+def _distribution(key: str, val: Any, where: str) -> dict[str, Any]:
+    w = f"{where}: [parameters] {key!r}"
+    if not isinstance(val, dict) or "distribution" not in val:
+        raise ConfigError(f"{w} = {val!r}: monte-carlo takes {{ distribution = \"uniform\" | \"normal\" | "
+                          "\"lognormal\" | \"choice\", ... }")
+    dist = val["distribution"]
+    if dist not in _DISTRIBUTIONS:
+        raise ConfigError(f"{w}: distribution = {dist!r}: expected one of {', '.join(_DISTRIBUTIONS)}")
+    need = set(_DISTRIBUTIONS[dist])
+    v.check_keys(w, val, need | {"distribution"}, need | {"distribution"})
+    out: dict[str, Any] = {"distribution": dist}
+    if dist == "choice":
+        vals = val["values"]
+        if not isinstance(vals, list) or not vals:
+            raise ConfigError(f"{w}: values = {vals!r}: expected a non-empty list of numbers")
+        out["values"] = [v.real(f"{w}.values[{i}]", x) for i, x in enumerate(vals)]
+        return out
+    a, b = _DISTRIBUTIONS[dist]
+    out[a] = v.real(f"{w}.{a}", val[a])
+    out[b] = v.real(f"{w}.{b}", val[b], ge=0) if dist != "uniform" else v.real(f"{w}.{b}", val[b])
+    if dist == "uniform" and not out["high"] > out["low"]:
+        raise ConfigError(f"{w}: high = {out['high']!r} must be above low = {out['low']!r}")
+    return out
+
+
+def sweep_spec_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] = ".",
+                         where: str = "sweep") -> SweepSpec:
+    """Build a :class:`SweepSpec` from a parsed sweep TOML table (paths relative to ``base``)."""
+    b = Path(base)
+    v.check_keys(where, data, {"scenario", "sweep", "parameters"}, {"scenario", "sweep", "parameters"})
+    sc_val = data["scenario"]
+    if isinstance(sc_val, str):
+        sc_path = b / sc_val
+        scenario = load_scenario(sc_path)
+        sc_source = sc_path.read_text(encoding="utf-8")
+    elif isinstance(sc_val, dict):
+        scenario = scenario_from_dict(sc_val, base=b, where=f"{where}: [scenario]")
+        sc_source = json.dumps(sc_val, sort_keys=True, default=str)
+    else:
+        raise ConfigError(f"{where}: scenario = {sc_val!r}: expected a scenario file name or a [scenario] table")
+    sw = data["sweep"]
+    v.check_keys(f"{where}: [sweep]", sw, {"kind", "chunk_size", "method", "rtol", "atol", "h", "runs", "seed"},
+                 {"kind"})
+    kind = sw["kind"]
+    if kind not in ("grid", "monte-carlo"):
+        raise ConfigError(f"{where}: [sweep] kind = {kind!r}: expected \"grid\" or \"monte-carlo\"")
+    chunk = v.integer(f"{where}: [sweep] chunk_size", sw.get("chunk_size", 200), ge=1, le=1_000_000)
+    method = sw.get("method", scenario.method if scenario.method in COMPILED_METHODS else "ros23")
+    if method not in COMPILED_METHODS:
+        raise ConfigError(f"{where}: [sweep] method = {method!r}: sweeps run compiled methods: "
+                          f"{', '.join(COMPILED_METHODS)}")
+    rtol = v.real(f"{where}: [sweep] rtol", sw.get("rtol", scenario.rtol), gt=0, lt=1)
+    atol = v.real(f"{where}: [sweep] atol", sw.get("atol", scenario.atol), gt=0)
+    h = v.real(f"{where}: [sweep] h", sw.get("h", 0.0), ge=0, unit="s")
+    params_in = data["parameters"]
+    if not isinstance(params_in, dict) or not params_in:
+        raise ConfigError(f"{where}: [parameters] must name at least one parameter")
+    params: dict[str, Any] = {}
+    if kind == "grid":
+        if "runs" in sw or "seed" in sw:
+            raise ConfigError(f"{where}: [sweep] runs/seed are for monte-carlo; a grid's size is its product")
+        for key, val in params_in.items():
+            params[key] = _grid_values(key, val, where)
+        runs = int(np.prod([len(x) for x in params.values()], dtype=np.int64))
+        seed = 0
+    else:
+        runs = v.integer(f"{where}: [sweep] runs", sw.get("runs", 0), ge=1, le=10**9)
+        seed = v.integer(f"{where}: [sweep] seed", sw.get("seed", 0), ge=0, le=2**63 - 1)
+        for key, val in params_in.items():
+            params[key] = _distribution(key, val, where)
+    # every parameter path must be valid for the base model: try the first run
+    spec = SweepSpec(scenario=scenario, kind=kind, parameters=params, runs=runs, chunk_size=chunk, seed=seed,
+                     method=method, rtol=rtol, atol=atol, h=h)
+    first = chunk_parameters(spec, 0, limit=1)
+    from .batch import apply_parameters
+
+    apply_parameters(scenario.vehicle, scenario.terrain, scenario.drive, scenario.steer,
+                     {k: col[0] for k, col in first.items()}, where=f"{where}: [parameters]")
+    source = json.dumps({"scenario": sc_source, "kind": kind, "parameters": params, "runs": runs, "chunk": chunk,
+                         "seed": seed, "method": method, "rtol": rtol, "atol": atol, "h": h}, sort_keys=True)
+    return SweepSpec(scenario=scenario, kind=kind, parameters=params, runs=runs, chunk_size=chunk, seed=seed,
+                     method=method, rtol=rtol, atol=atol, h=h, source=source)
+
+
+def load_sweep_spec(path: str | os.PathLike[str]) -> SweepSpec:
+    """Read a sweep TOML file (layout in the module docstring); errors name the file."""
+    p = Path(path)
+    try:
+        return sweep_spec_from_dict(read_toml(p), base=p.parent, where=str(p))
+    except ConfigError as exc:
+        msg = str(exc)
+        raise ConfigError(msg if str(p) in msg else f"{p}: {msg}") from None
+
+
+def chunk_parameters(spec: SweepSpec, k: int, limit: int | None = None) -> dict[str, np.ndarray]:
+    """The parameter columns of chunk ``k`` (runs ``k * chunk_size`` onwards)."""
+    lo = k * spec.chunk_size
+    hi = min(spec.runs, lo + spec.chunk_size)
+    if limit is not None:
+        hi = min(hi, lo + limit)
+    idx = np.arange(lo, hi, dtype=np.int64)
+    cols: dict[str, np.ndarray] = {}
+    if spec.kind == "grid":
+        sizes = [len(vals) for vals in spec.parameters.values()]
+        rem = idx.copy()
+        pos: list[np.ndarray] = []
+        for size in reversed(sizes):  # last parameter varies fastest
+            pos.append(rem % size)
+            rem //= size
+        pos.reverse()
+        for (key, vals), p in zip(spec.parameters.items(), pos):
+            cols[key] = np.asarray(vals, dtype=float)[p]
+        return cols
+    rng = np.random.default_rng([spec.seed, k])
+    n_full = min(spec.chunk_size, spec.runs - lo)
+    for key in sorted(spec.parameters):
+        d = spec.parameters[key]
+        dist = d["distribution"]
+        if dist == "uniform":
+            x = rng.uniform(d["low"], d["high"], n_full)
+        elif dist == "normal":
+            x = rng.normal(d["mean"], d["std"], n_full)
+        elif dist == "lognormal":
+            x = rng.lognormal(d["mean"], d["sigma"], n_full)
+        else:
+            x = np.asarray(d["values"], dtype=float)[rng.integers(0, len(d["values"]), n_full)]
+        cols[key] = x[: hi - lo]
+    return {key: cols[key] for key in spec.parameters}
+
+
+def run_chunk(spec: SweepSpec, k: int, threads: int | None = 1) -> pd.DataFrame:
+    """Simulate chunk ``k`` of a sweep; returns its summary table (column ``run`` is the global index)."""
+    from .batch import simulate_batch
+
+    cols = chunk_parameters(spec, k)
+    sc = spec.scenario
+    res = simulate_batch(sc.vehicle, sc.terrain, sc.drive, sc.steer, sc.t_end, vary=cols, x0=sc.initial or None,
+                         method=spec.method, rtol=spec.rtol, atol=spec.atol, h=spec.h, events=sc.events,
+                         threads=threads)
+    df = res.summary
+    df["run"] = df["run"] + k * spec.chunk_size
+    df.insert(0, "chunk", k)
+    return df
+
+
+@dataclass
+class SweepReport:
+    """What :func:`run_sweep` did.
+
+    Attributes
+    ----------
+    out : pathlib.Path
+    runs, chunks : int
+        Size of the sweep.
+    computed : list of int
+        Chunks computed by this call.
+    skipped : list of int
+        Chunks already present (resumed).
+    seconds : float
+        Wall time of this call.
+    status_counts : dict
+        Runs by status over the chunks computed by this call.
+    """
+
+    out: Path
+    runs: int
+    chunks: int
+    computed: list[int] = field(default_factory=list)
+    skipped: list[int] = field(default_factory=list)
+    seconds: float = 0.0
+    status_counts: dict[str, int] = field(default_factory=dict)
+
+    def describe(self) -> str:
+        done = len(self.computed)
+        runs_done = sum(self.status_counts.values())
+        speed = f", {runs_done / self.seconds:.0f} runs/s" if self.seconds > 0 and runs_done else ""
+        counts = ", ".join(f"{k} {n}" for k, n in sorted(self.status_counts.items())) or "none"
+        return (f"sweep {self.out}: {self.runs} runs in {self.chunks} chunks; computed {done} chunks "
+                f"({runs_done} runs: {counts}) in {self.seconds:.1f} s{speed}; {len(self.skipped)} chunks "
+                "already done")
+
+
+def _part_path(out: Path, k: int) -> Path:
+    return out / "parts" / f"chunk-{k:06d}.parquet"
+
+
+def _prepare(spec: SweepSpec, out: Path, force: bool) -> list[int]:
+    """Check or write the manifest; return the chunks still to compute."""
+    man = out / "manifest.json"
+    info = {"format": "atvsim-sweep-1", "spec_hash": spec.spec_hash, "runs": spec.runs, "chunks": spec.n_chunks,
+            "chunk_size": spec.chunk_size, "kind": spec.kind, "parameters": list(spec.parameters),
+            "method": spec.method}
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {str(out)!r} is a file; give a folder")
+    if man.exists():
+        try:
+            old = json.loads(man.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise ConfigError(f"{man}: unreadable manifest ({exc}); use another --out or --force") from None
+        if old.get("spec_hash") != spec.spec_hash:
+            if not force:
+                raise ConfigError(f"{out}: holds a different sweep (hash {old.get('spec_hash')} != "
+                                  f"{spec.spec_hash}); use another --out, or --force to discard it")
+            shutil.rmtree(out / "parts", ignore_errors=True)
+            man.unlink()
+    elif out.exists() and any(out.iterdir()) and not force:
+        raise ConfigError(f"{out}: exists and is not a sweep folder; use another --out or --force")
+    (out / "parts").mkdir(parents=True, exist_ok=True)
+    if not man.exists():
+        write_text_atomic(man, json.dumps(info, indent=1) + "\n")
+    todo = []
+    for k in range(spec.n_chunks):
+        p = _part_path(out, k)
+        if p.exists():
+            try:
+                import pyarrow.parquet as pq
+
+                if pq.ParquetFile(p).metadata.num_rows == min(spec.chunk_size, spec.runs - k * spec.chunk_size):
+                    continue
+            except Exception:  # noqa: BLE001 - an unreadable part is recomputed
+                pass
+        todo.append(k)
+    return todo
+
+
+def _write_part(out: Path, k: int, df: pd.DataFrame) -> None:
+    buf = _table_bytes(df)
+    atomic_write(_part_path(out, k), lambda fh: fh.write(buf))
+
+
+def _table_bytes(df: pd.DataFrame) -> bytes:
+    import io
+
+    b = io.BytesIO()
+    df.to_parquet(b, index=False)
+    return b.getvalue()
+
+
+def _local_iter(spec: SweepSpec, todo: list[int]) -> Iterator[tuple[int, pd.DataFrame]]:
+    for k in todo:
+        yield k, run_chunk(spec, k, threads=None)
+
+
+def _dask_iter(spec: SweepSpec, todo: list[int], client: Any, window: int) -> Iterator[tuple[int, pd.DataFrame]]:
+    from dask.distributed import as_completed
+
+    pending = list(reversed(todo))
+    futs = {}
+    for _ in range(min(window, len(pending))):
+        k = pending.pop()
+        futs[client.submit(run_chunk, spec, k, 1, key=f"atvsim-chunk-{spec.spec_hash}-{k}", pure=False)] = k
+    ac = as_completed(list(futs))
+    for fut in ac:
+        k = futs.pop(fut)
+        df = fut.result()
+        fut.release()
+        if pending:
+            kn = pending.pop()
+            nf = client.submit(run_chunk, spec, kn, 1, key=f"atvsim-chunk-{spec.spec_hash}-{kn}", pure=False)
+            futs[nf] = kn
+            ac.add(nf)
+        yield k, df
+
+
+def run_sweep(
+    spec: SweepSpec | str | os.PathLike[str],
+    out: str | os.PathLike[str],
+    *,
+    scheduler: str | None = None,
+    client: Any = None,
+    workers: int | None = None,
+    force: bool = False,
+    progress: bool = True,
+    on_chunk: Callable[[int, pd.DataFrame], None] | None = None,
+) -> SweepReport:
+    """Run a sweep into the folder ``out``, computing only the chunks not yet there.
+
+    Parameters
+    ----------
+    spec : SweepSpec or path
+        The sweep, or its TOML file.
+    out : path
+        Output folder (created).
+    scheduler : str, optional
+        ``None`` or ``"local"``: a Dask LocalCluster on this machine (one
+        single-threaded worker process per core, or ``workers``);
+        ``"synchronous"``: in this process, without Dask (all cores through
+        numba threads); otherwise the address of a Dask scheduler
+        (``tcp://host:8786``).
+    client : dask.distributed.Client, optional
+        Use this client instead (``scheduler`` is then ignored).
+    workers : int, optional
+        Worker processes of the local cluster.
+    force : bool, optional
+        Discard a different sweep found in ``out``.
+    progress : bool, optional
+        Show a progress bar on stderr.
+    on_chunk : callable, optional
+        Called as ``on_chunk(k, table)`` after each chunk is written.
+
+    Returns
+    -------
+    SweepReport
+    """
+    if not isinstance(spec, SweepSpec):
+        spec = load_sweep_spec(spec)
+    outp = Path(out)
+    todo = _prepare(spec, outp, force)
+    report = SweepReport(out=outp, runs=spec.runs, chunks=spec.n_chunks,
+                         skipped=[k for k in range(spec.n_chunks) if k not in set(todo)])
+    t0 = time.perf_counter()
+    own_cluster = None
+    bar = None
+    try:
+        if todo and client is None and scheduler != "synchronous":
+            try:
+                from dask.distributed import Client, LocalCluster
+            except ImportError:  # pragma: no cover - depends on the installation
+                raise ConfigError("Dask is not installed: pip install 'atvsim[sweep]', or --scheduler synchronous") \
+                    from None
+            if scheduler in (None, "local"):
+                n = workers or os.cpu_count() or 1
+                own_cluster = LocalCluster(n_workers=int(n), threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=40)
+                client = Client(own_cluster)
+            else:
+                try:
+                    client = Client(scheduler, timeout=30)
+                except (OSError, TimeoutError, ValueError) as exc:
+                    raise ConfigError(f"--scheduler {scheduler!r}: cannot connect ({exc})") from None
+        if progress and todo:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(todo), unit="chunk", desc="sweep", file=sys.stderr, leave=False)
+        if client is None:
+            it = _local_iter(spec, todo)
+        else:
+            n_workers = max(1, len(client.scheduler_info().get("workers", {})) or 1)
+            it = _dask_iter(spec, todo, client, window=2 * n_workers + 2)
+        for k, df in it:
+            _write_part(outp, k, df)
+            report.computed.append(k)
+            for s, cnt in df["status"].value_counts().items():
+                report.status_counts[str(s)] = report.status_counts.get(str(s), 0) + int(cnt)
+            if bar is not None:
+                bar.update(1)
+            if on_chunk is not None:
+                on_chunk(k, df)
+    finally:
+        if bar is not None:
+            bar.close()
+        if own_cluster is not None:
+            client.close()
+            own_cluster.close()
+        report.seconds = time.perf_counter() - t0
+    return report
+
+
+def load_sweep(out: str | os.PathLike[str], columns: list[str] | None = None) -> pd.DataFrame:
+    """The finished runs of a sweep folder as one table, ordered by run."""
+    parts = Path(out) / "parts"
+    if not parts.is_dir() or not any(parts.glob("chunk-*.parquet")):
+        raise ConfigError(f"{out}: no finished chunks (parts/chunk-*.parquet)")
+    df = pd.read_parquet(parts, columns=columns)
+    return df.sort_values("run", kind="stable").reset_index(drop=True) if "run" in df else df

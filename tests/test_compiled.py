@@ -1,0 +1,219 @@
+"""The compiled integrators: agreement with the solve_ivp reference on every example
+scenario, convergence orders, dense output, events and failures."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from atvsim import ConfigError, Ramp, Sine, preset
+from atvsim import compiled as cp
+from atvsim.core import controls as C
+from atvsim.core import dynamics as cd
+from atvsim.core import integrate as ci
+from atvsim.core import state as S
+from atvsim.drivers import PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
+from atvsim.dynamics import model_array
+from atvsim.scenario import load_scenario
+from atvsim.simulate import ArticulationLimit, LiftOff, Model, SimulationError, Stall, simulate
+from atvsim.terrain import FirmGround, SoftGround, Terrain, UnitContact
+
+VEH = preset("paper-fig5")
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+SCENARIOS = sorted(p for p in EXAMPLES.glob("*.toml") if not p.name.startswith("sweep"))
+STATES = ("x1_m", "y1_m", "theta1_rad", "alpha_rad", "v1x_m_s", "v1y_m_s", "w1_rad_s")
+
+
+def rel_diff(a, b):
+    """Largest difference relative to the size of the reference series (at least 1)."""
+    return np.max(np.abs(a - b)) / max(1.0, np.max(np.abs(b)))
+
+
+def test_every_example_scenario_is_covered():
+    names = {p.stem for p in SCENARIOS}
+    assert {"fig7-ramp-firm", "fig7-ramp-soft", "lane-change-servo", "straight-constant-thrust"} <= names
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("method,tol", [("dopri5", 1e-11), ("ros23", 1e-10)])
+def test_compiled_agrees_with_solve_ivp_on_examples(path, method, tol):
+    sc = load_scenario(path)
+    ref = sc.run(method="LSODA", rtol=1e-11, atol=1e-12)
+    run = sc.run(method=method, rtol=tol, atol=tol * 1e-2)
+    assert run.status == ref.status
+    assert run.time.shape == ref.time.shape and np.allclose(run.time, ref.time, atol=1e-9)
+    for name in STATES:
+        assert rel_diff(run[name], ref[name]) <= 1e-6, (name, rel_diff(run[name], ref[name]))
+    assert rel_diff(run["M_Nm"], ref["M_Nm"]) <= 1e-5
+
+
+@pytest.mark.parametrize("terrain", [FirmGround(), SoftGround()], ids=["firm", "soft"])
+def test_steer_moment_mode_and_thrust_drive_agree(terrain):
+    drive = ThrustDrive(front_left=60.0, front_right=70.0, rear_left=55.0, rear_right=65.0)
+    steer = SteerMoment(moment=Sine(amplitude=30.0, period=4.0))
+    kw = dict(x0={"v1x": 1.0}, dt=0.1, events=())
+    ref = simulate(VEH, terrain, drive, steer, 8.0, method="LSODA", rtol=1e-11, atol=1e-12, **kw)
+    run = simulate(VEH, terrain, drive, steer, 8.0, method="dopri5", rtol=1e-11, atol=1e-13, **kw)
+    for name in STATES:
+        assert rel_diff(run[name], ref[name]) <= 1e-6, name
+
+
+# ---------------------------------------------------------------- orders of convergence
+
+
+def smooth_problem():
+    """All contact points inside the viscous zone (regularisation speed 5 m/s > every sliding speed):
+    the right-hand side is smooth, so the integrators show their classical orders."""
+    terrain = FirmGround(regularisation_speed=5.0)
+    drive = ThrustDrive(front_left=40.0, front_right=45.0, rear_left=40.0, rear_right=42.0)
+    steer = SteerMoment(moment=Sine(amplitude=20.0, period=2.0))
+    m = Model(VEH, terrain, drive, steer)
+    x0 = m.default_initial_state()
+    x0[S.V1X] = 1.0
+    c = cp.control_array(VEH, terrain, drive, steer, ())
+    return m.p, c, x0, cp.breakpoints_array(drive, steer)
+
+
+def final_state(method, h, t_out=None, fixed=True, rtol=1e-6):
+    p, c, x0, br = smooth_problem()
+    t_out = np.array([2.0]) if t_out is None else t_out
+    r = cp.run(p, c, x0, 2.0, t_out, br, method, rtol, rtol * 1e-3, h, 1e300, 10**7, fixed_step=fixed)
+    assert int(r["info"][ci.INFO_STATUS]) == ci.STATUS_COMPLETED
+    return r["y"]
+
+
+T_GRID = np.linspace(0.1, 2.0, 20)  # multiples of every step below: outputs fall on step ends
+
+
+@pytest.mark.parametrize("method,order,hs", [("rk4", 4, (0.02, 0.01, 0.005)), ("dopri5", 5, (0.025, 0.0125)),
+                                             ("ros23", 2, (0.01, 0.005, 0.0025))])
+def test_fixed_step_convergence_order(method, order, hs):
+    """Slope of log(largest error over 0.1..2 s) against log(step), in each method's asymptotic
+    range: larger steps are limited by the fast modes of the viscous contact; dopri5's error
+    reaches ~1e-9 at h = 0.0125 s, below which the comparison is no longer clean."""
+    exact = final_state("dopri5", 0.0, t_out=T_GRID, fixed=False, rtol=1e-13)
+    hs = np.array(hs)
+    errs = [np.max(np.abs(final_state(method, h, t_out=T_GRID) - exact)) for h in hs]
+    slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
+    assert abs(slope - order) < 0.5, (errs, slope)
+
+
+def test_dopri5_dense_output_is_fourth_order_or_better():
+    exact_t = np.linspace(0.0, 2.0, 81)[1:]  # outputs between the steps of every h below
+    exact = final_state("dopri5", 0.0, t_out=exact_t, fixed=False, rtol=1e-13)
+    errs = []
+    hs = np.array([0.2, 0.1, 0.05])
+    for h in hs:
+        y = final_state("dopri5", h, t_out=exact_t + 0.0)
+        errs.append(np.max(np.abs(y - exact)))
+    slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
+    assert slope > 3.8, (errs, slope)
+
+
+def test_adaptive_error_falls_with_tolerance():
+    exact = final_state("dopri5", 0.0, fixed=False, rtol=1e-13)[-1]
+    for method in ("dopri5", "ros23"):
+        e = [np.max(np.abs(final_state(method, 0.0, fixed=False, rtol=tol)[-1] - exact)) for tol in (1e-4, 1e-8)]
+        assert e[1] < e[0] / 100, (method, e)
+
+
+# ---------------------------------------------------------------- events, failures, workspace
+
+
+def test_lift_off_event_time_matches_reference():
+    top = VEH.replace(h1c=0.6, h2c=0.6, hH=0.6)
+    args = (top, FirmGround(mu=0.9), SpeedHold(speed=Ramp(start=0.5, stop=4.0, duration=4.0)),
+            PrescribedSteer(alpha=0.7), 10.0)
+    ref = simulate(*args, x0=dict(v1x=0.5), rtol=1e-10, atol=1e-12)
+    for method in ("dopri5", "ros23"):
+        run = simulate(*args, x0=dict(v1x=0.5), method=method, rtol=1e-10, atol=1e-12)
+        assert run.status == "event" and run.events[0].name == "lift-off"
+        assert run.events[0].time == pytest.approx(ref.events[0].time, abs=1e-6)
+        assert run["load_margin"][-1] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_articulation_limit_and_stall_in_compiled_path():
+    res = simulate(VEH, FirmGround(), SpeedHold(speed=1.0), SteerMoment(moment=40.0), 10.0, method="dopri5",
+                   events=(ArticulationLimit(limit=0.5),))
+    ref = simulate(VEH, FirmGround(), SpeedHold(speed=1.0), SteerMoment(moment=40.0), 10.0,
+                   events=(ArticulationLimit(limit=0.5),), rtol=1e-9, atol=1e-11)
+    assert res.status == "event" and res.events[0].name == "articulation-limit"
+    assert abs(res["alpha_rad"][-1]) == pytest.approx(0.5, abs=1e-6)
+    assert res.events[0].time == pytest.approx(ref.events[0].time, abs=1e-4)
+    stall = simulate(VEH, FirmGround(), ThrustDrive.equal(0.0), PrescribedSteer(alpha=0.2), 10.0, method="ros23",
+                     x0=dict(v1x=1.0), events=(Stall(speed=0.05),))
+    assert stall.status == "event" and stall.events[0].name == "stall"
+    # a non-terminal event is recorded and the run goes on
+    go = simulate(VEH, FirmGround(), SpeedHold(speed=1.0), SteerMoment(moment=40.0), 3.0, method="dopri5",
+                  events=(ArticulationLimit(limit=0.5, terminal=False),))
+    assert go.status == "completed" and go.events and not go.events[0].terminal
+
+
+def test_failures_name_the_time_and_step():
+    with pytest.raises(SimulationError, match=r"failed at t = .* \(step .* s\): too many steps"):
+        simulate(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3), 5.0, method="dopri5",
+                 max_steps=5)
+    res = simulate(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3), 5.0, method="dopri5",
+                   max_steps=5, raise_on_failure=False)
+    assert not res.success and res.status == "failed" and res.time[-1] < 5.0
+
+
+def test_compiled_methods_reject_user_terrain_and_bad_settings():
+    class Viscous(Terrain):
+        def unit_forces(self, contact: UnitContact, vx, vy, w, Mx, My):
+            return -10 * vx, -10 * vy, -1 * w
+
+    with pytest.raises(ConfigError, match="built-in terrain"):
+        simulate(VEH, Viscous(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3), 1.0, method="ros23")
+    with pytest.raises(ConfigError, match="method = 'rk5'"):
+        simulate(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3), 1.0, method="rk5")
+    with pytest.raises(ConfigError, match="max_steps"):
+        simulate(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3), 1.0, method="rk4",
+                 max_steps=0)
+
+
+def test_workspace_rhs_equals_allocating_rhs():
+    """The allocation-free right-hand side of the compiled loop is the same function as
+    :func:`atvsim.core.dynamics.rhs` (which the Kane's-method test checks)."""
+    rng = np.random.default_rng(3)
+    for terrain in (FirmGround(), SoftGround()):
+        p = model_array(VEH, terrain)
+        for _ in range(50):
+            x = np.zeros(S.N_STATE)
+            x[S.ALPHA], x[S.V1X], x[S.V1Y] = rng.uniform(-0.8, 0.8), rng.uniform(-1, 3), rng.uniform(-0.3, 0.3)
+            x[S.W1], x[S.DALPHA] = rng.uniform(-1, 1), rng.uniform(-0.5, 0.5)
+            u = rng.normal(0, 80, S.N_INPUT)
+            for mode in (S.MODE_MOMENT, S.MODE_PRESCRIBED):
+                dx1, z1 = np.zeros(S.N_STATE), np.zeros(S.N_UNKNOWN)
+                dx2, z2 = np.zeros(S.N_STATE), np.zeros(S.N_UNKNOWN)
+                cd.rhs.py_func(p, x, u, mode, dx1, z1)
+                cd.rhs_ws(p, x, u, mode, dx2, z2, np.empty(C.RHS_WORKSPACE))
+                assert np.allclose(dx1, dx2, rtol=1e-12, atol=1e-12)
+                assert np.allclose(z1, z2, rtol=1e-12, atol=1e-9)
+
+
+def test_control_array_inputs_match_the_python_drivers():
+    """The compiled drivers (profiles, PI, split, servo) give the inputs the Python ones give."""
+    from atvsim.profiles import Table
+
+    drive = SpeedHold(speed=Table(times=(0.0, 2.0, 2.0, 5.0), values=(0.5, 1.5, 1.0, 2.0)), kp=300.0, ki=50.0,
+                      max_thrust=400.0)
+    steers = [PrescribedSteer(alpha=Sine(amplitude=0.3, period=3.0, offset=0.1)),
+              SteerServo(alpha=Ramp(start=0.0, stop=0.9, duration=3.0), max_moment=250.0, max_angle=0.5),
+              SteerMoment(moment=Ramp(start=-5.0, stop=20.0, duration=2.0, t0=1.0))]
+    rng = np.random.default_rng(5)
+    for steer in steers:
+        model = Model(VEH, FirmGround(), drive, steer)
+        c = cp.control_array(VEH, FirmGround(), drive, steer, ())
+        for t in [0.0, 1.0, 2.0, 2.5, 4.99, 7.0, *rng.uniform(0, 6, 10)]:
+            x = rng.normal(0, 0.5, S.N_STATE)
+            xe_py = model.effective_state(float(t), x)
+            u_py = model.inputs(float(t), xe_py)
+            xe, u = np.empty(S.N_STATE), np.empty(S.N_INPUT)
+            C.effective_state(c, float(t), x, xe)
+            rate = C.inputs(model.p, c, float(t), xe, u)
+            assert np.allclose(xe, xe_py, rtol=1e-14, atol=1e-14)
+            assert np.allclose(u, u_py, rtol=1e-13, atol=1e-12), (steer, t)
+            assert rate == pytest.approx(drive.state_rate(float(t), xe_py))
+    assert math.isfinite(float(c[C.HEADER_SIZE]))
