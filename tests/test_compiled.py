@@ -36,7 +36,7 @@ def test_every_example_scenario_is_covered():
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
-@pytest.mark.parametrize("method,tol", [("dopri5", 1e-11), ("ros23", 1e-10)])
+@pytest.mark.parametrize("method,tol", [("dopri5", 1e-11), ("ros23", 1e-10), ("ros4", 1e-10)])
 def test_compiled_agrees_with_solve_ivp_on_examples(path, method, tol):
     sc = load_scenario(path)
     ref = sc.run(method="LSODA", rtol=1e-11, atol=1e-12)
@@ -87,7 +87,7 @@ T_GRID = np.linspace(0.1, 2.0, 20)  # multiples of every step below: outputs fal
 
 
 @pytest.mark.parametrize("method,order,hs", [("rk4", 4, (0.02, 0.01, 0.005)), ("dopri5", 5, (0.025, 0.0125)),
-                                             ("ros23", 2, (0.01, 0.005, 0.0025))])
+                                             ("ros23", 2, (0.01, 0.005, 0.0025)), ("ros4", 4, (0.02, 0.01, 0.005))])
 def test_fixed_step_convergence_order(method, order, hs):
     """Slope of log(largest error over 0.1..2 s) against log(step), in each method's asymptotic
     range: larger steps are limited by the fast modes of the viscous contact; dopri5's error
@@ -113,7 +113,7 @@ def test_dopri5_dense_output_is_fourth_order_or_better():
 
 def test_adaptive_error_falls_with_tolerance():
     exact = final_state("dopri5", 0.0, fixed=False, rtol=1e-13)[-1]
-    for method in ("dopri5", "ros23"):
+    for method in ("dopri5", "ros23", "ros4"):
         e = [np.max(np.abs(final_state(method, 0.0, fixed=False, rtol=tol)[-1] - exact)) for tol in (1e-4, 1e-8)]
         assert e[1] < e[0] / 100, (method, e)
 
@@ -126,7 +126,7 @@ def test_lift_off_event_time_matches_reference():
     args = (top, FirmGround(mu=0.9), SpeedHold(speed=Ramp(start=0.5, stop=4.0, duration=4.0)),
             PrescribedSteer(alpha=0.7), 10.0)
     ref = simulate(*args, x0=dict(v1x=0.5), rtol=1e-10, atol=1e-12)
-    for method in ("dopri5", "ros23"):
+    for method in ("dopri5", "ros23", "ros4"):
         run = simulate(*args, x0=dict(v1x=0.5), method=method, rtol=1e-10, atol=1e-12)
         assert run.status == "event" and run.events[0].name == "lift-off"
         assert run.events[0].time == pytest.approx(ref.events[0].time, abs=1e-6)

@@ -24,7 +24,8 @@ def run(*args, cwd=None):
                           env=env)
 
 
-@pytest.mark.parametrize("toml", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.name)
+@pytest.mark.parametrize("toml", sorted(p for p in EXAMPLES.glob("*.toml") if not p.name.startswith("sweep")),
+                         ids=lambda p: p.name)
 def test_every_example_scenario_runs_from_the_cli(toml, tmp_path):
     out, png = tmp_path / "run.csv", tmp_path / "run.png"
     r = run("simulate", str(toml), "--out", str(out), "--plot", str(png))

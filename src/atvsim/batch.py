@@ -111,7 +111,8 @@ class BatchResult:
     Attributes
     ----------
     summary : pandas.DataFrame
-        One row per run: the varied parameters, then :data:`SUMMARY_COLUMNS`.
+        One row per run: the varied parameters, then :data:`SUMMARY_COLUMNS`
+        (status ``"completed"``, ``"event"``, ``"failed"`` or ``"invalid"``).
     times : ndarray or None
         Output times of the trajectories, s.
     trajectories : ndarray or None
@@ -186,7 +187,7 @@ def simulate_batch(
     *,
     vary: Mapping[str, Any] | pd.DataFrame | None = None,
     x0: Mapping[str, float] | None = None,
-    method: str = "ros23",
+    method: str = "ros4",
     rtol: float = 1e-6,
     atol: float = 1e-8,
     h: float = 0.0,
@@ -198,6 +199,7 @@ def simulate_batch(
     dt: float | None = None,
     max_memory: float = 512e6,
     threads: int | None = None,
+    invalid: str = "raise",
 ) -> BatchResult:
     """Simulate many variants of one model in parallel (compiled methods only).
 
@@ -213,7 +215,7 @@ def simulate_batch(
     x0 : mapping, optional
         Initial states shared by all runs (``x0.<state>`` columns override).
     method : str, optional
-        ``"ros23"`` (default), ``"dopri5"`` or ``"rk4"``.
+        ``"ros4"`` (default), ``"ros23"``, ``"dopri5"`` or ``"rk4"``.
     rtol, atol, h, max_step, max_steps, events, gravity
         As for :func:`atvsim.simulate`.
     trajectories : bool, optional
@@ -225,6 +227,11 @@ def simulate_batch(
         that says how much it would take.
     threads : int, optional
         Threads for the parallel loop (default: numba's, all cores).
+    invalid : str, optional
+        A run whose parameters fail validation: ``"raise"`` (default: a
+        :class:`ConfigError` naming the run) or ``"record"`` (the run is not
+        integrated; its status is ``"invalid"`` and its message the error;
+        used by Monte Carlo sweeps, whose samples may fall outside a range).
 
     Returns
     -------
@@ -240,6 +247,8 @@ def simulate_batch(
     if not (isinstance(max_steps, int) and max_steps > 0):
         raise ConfigError(f"max_steps = {max_steps!r}: expected an integer > 0")
     mem = v.real("max_memory", max_memory, gt=0, unit="bytes")
+    if invalid not in ("raise", "record"):
+        raise ConfigError(f"invalid = {invalid!r}: expected 'raise' or 'record'")
     cols, n = _columns(vary)
     if trajectories:
         step = v.real("dt", dt if dt is not None else t_end / 100, gt=0, le=t_end, unit="s")
@@ -253,12 +262,24 @@ def simulate_batch(
         t_out = np.array([t_end])
     # build and validate every run
     P_rows, C_rows, X_rows, B_rows = [], [], [], []
-    cache: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+    cache: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
+    bad: dict[int, str] = {}
+    good_example: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
     for r in range(n):
         values = {k: (col[r].item() if hasattr(col[r], "item") else col[r]) for k, col in cols.items()}
         key = tuple(values.items())
         if key not in cache:
-            veh, ter, drv, st, x0r = apply_parameters(vehicle, terrain, drive, steer, values, where=f"run {r}")
+            try:
+                veh, ter, drv, st, x0r = apply_parameters(vehicle, terrain, drive, steer, values, where=f"run {r}")
+            except ConfigError as exc:
+                if invalid == "raise":
+                    raise
+                bad[r] = str(exc)
+                P_rows.append(np.full(0, np.nan))
+                C_rows.append(np.zeros(0))
+                X_rows.append(np.zeros(0))
+                B_rows.append(np.zeros(0))
+                continue
             if ter.core_kind is None:
                 raise ConfigError(f"run {r}: compiled batches need a built-in terrain (FirmGround, SoftGround)")
             if ter.regularisation_speed <= 0:
@@ -269,10 +290,19 @@ def simulate_batch(
                           cp.control_array(veh, ter, drv, st, events, gravity), x_init,
                           cp.breakpoints_array(drv, st))
         p_arr, c_arr, x_arr, b_arr = cache[key]
+        good_example = cache[key]
         P_rows.append(p_arr)
         C_rows.append(c_arr)
         X_rows.append(x_arr)
         B_rows.append(b_arr)
+    if bad:  # invalid runs: integrate a valid stand-in for zero time, then mark them
+        if good_example is None:
+            good_example = (model_array(vehicle, terrain, gravity=gravity),
+                            cp.control_array(vehicle, terrain, drive, steer, events, gravity),
+                            _initial_state(Model(vehicle, terrain, drive, steer, gravity=gravity), x0 or None),
+                            cp.breakpoints_array(drive, steer))
+        for r in bad:
+            P_rows[r], C_rows[r], X_rows[r], B_rows[r] = good_example
     Pm = np.vstack(P_rows)
     width = max(c.size for c in C_rows)
     Cm = np.zeros((n, width))
@@ -296,6 +326,15 @@ def simulate_batch(
     ci.integrate_batch(Pm, Cm, Xm, t_end, t_out, Bm, NB, code, rtol, atol, h,
                        max_step if math.isfinite(max_step) else 1e300, max_steps, Y, XF, EV, INFO)
     summary = _summary(cols, n, XF, EV, INFO, method)
+    if bad:
+        rows = sorted(bad)
+        summary.loc[rows, "status"] = "invalid"
+        summary.loc[rows, "message"] = [bad[r] for r in rows]
+        num = [c for c in SUMMARY_COLUMNS if c not in ("run", "status", "event", "message", "n_events", "nfev",
+                                                      "nsteps")]
+        summary.loc[rows, num] = np.nan
+        if trajectories:
+            Y[rows] = np.nan
     if trajectories:
         return BatchResult(summary=summary, times=t_out, trajectories=Y)
     return BatchResult(summary=summary)

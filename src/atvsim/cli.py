@@ -229,8 +229,6 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     spec = load_sweep_spec(args.sweep)
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers {args.workers}: expected an integer >= 1")
-    print(f"sweep {args.sweep}: {spec.runs} runs ({spec.kind}) in {spec.n_chunks} chunks of {spec.chunk_size}, "
-          f"method {spec.method}", file=sys.stderr)
     try:
         report = run_sweep(spec, args.out, scheduler=args.scheduler, workers=args.workers, force=args.force,
                            progress=not args.no_progress)
@@ -305,8 +303,9 @@ def _parser() -> argparse.ArgumentParser:
     sm.add_argument("scenario", help="scenario TOML file")
     sm.add_argument("--out", help="CSV or Parquet file (default: [output] csv of the scenario)")
     sm.add_argument("--plot", help="PNG file with path, speeds, alpha/M and load margin")
-    sm.add_argument("--method", choices=("LSODA", "Radau", "BDF", "RK45", "DOP853", "RK23", "ros23", "dopri5", "rk4"),
-                    help="override the scenario's method (solve_ivp, or compiled: ros23, dopri5, rk4)")
+    sm.add_argument("--method", choices=("LSODA", "Radau", "BDF", "RK45", "DOP853", "RK23", "ros4", "ros23", "dopri5",
+                                           "rk4"),
+                    help="override the scenario's method (solve_ivp, or compiled: ros4, ros23, dopri5, rk4)")
     sm.add_argument("--force", action="store_true", help="overwrite existing outputs")
     sm.set_defaults(func=_cmd_simulate)
 

@@ -2,8 +2,9 @@
 
 :func:`atvsim.simulate` uses it when ``method`` is one of
 :data:`COMPILED_METHODS`: ``"dopri5"`` (adaptive Dormand-Prince 5(4)),
-``"ros23"`` (adaptive L-stable Rosenbrock 2(3), for the mild stiffness of
-regularised friction; the default of batches and sweeps) and ``"rk4"``
+``"ros4"`` (adaptive L-stable Rosenbrock 4(3): the mild stiffness of
+regularised friction sets no step limit; the default of batches and sweeps),
+``"ros23"`` (Rosenbrock 2(3), a W-method reusing its Jacobian) and ``"rk4"``
 (fixed step ``h``). The whole time loop then runs in compiled code; the
 solve_ivp methods stay as the reference.
 """
@@ -26,7 +27,8 @@ from .profiles import Profile, Sine, _PiecewiseLinear
 __all__ = ["COMPILED_METHODS", "control_array", "breakpoints_array", "method_code", "EVENT_NAMES", "FAIL_REASONS"]
 
 #: Compiled integration methods (name -> core code).
-COMPILED_METHODS = {"rk4": ci.METHOD_RK4, "dopri5": ci.METHOD_DOPRI5, "ros23": ci.METHOD_ROS23}
+COMPILED_METHODS = {"rk4": ci.METHOD_RK4, "dopri5": ci.METHOD_DOPRI5, "ros23": ci.METHOD_ROS23,
+                    "ros4": ci.METHOD_ROS4}
 #: Event names by core id.
 EVENT_NAMES = {C.EVENT_LIFT_OFF: "lift-off", C.EVENT_ARTICULATION_LIMIT: "articulation-limit",
                C.EVENT_STALL: "stall"}

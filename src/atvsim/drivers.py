@@ -322,7 +322,7 @@ def steer_from_dict(data: Any, *, where: str = "steer") -> Steer:
     mode = data.get("mode")
     table = {"prescribed": (PrescribedSteer, {"alpha"}), "moment": (SteerMoment, {"moment"}),
              "servo": (SteerServo, {"alpha", "kp", "kd", "max_moment", "max_angle"})}
-    if mode not in table:
+    if not isinstance(mode, str) or mode not in table:
         raise ConfigError(f"{where}.mode = {mode!r}: expected one of {', '.join(table)}")
     cls, keys = table[mode]
     v.check_keys(where, data, keys | {"mode"})

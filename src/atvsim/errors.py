@@ -14,8 +14,6 @@ __all__ = ["ConfigError"]
 class ConfigError(ValueError):
     """Bad input: a field, a file or an argument that atvsim cannot accept.
 
-    Parameters
-    ----------
-    message : str
-        One line naming the field, the value and what is allowed.
+    The message (``str(error)``) is one line naming the field, the value and
+    what is allowed.
     """

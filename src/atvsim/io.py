@@ -123,4 +123,13 @@ def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{str(p)!r}: malformed TOML: {exc}") from None
+        import re
+
+        where = ""
+        m = re.search(r"line (\d+)", str(exc))
+        if m:
+            lines = text.splitlines()
+            k = int(m.group(1))
+            if 1 <= k <= len(lines):
+                where = f": {lines[k - 1].strip()[:80]!r}"
+        raise ConfigError(f"{str(p)!r}: malformed TOML: {exc}{where}") from None

@@ -37,6 +37,10 @@ __all__ = [
 ]
 
 
+#: Largest number of rows of a :class:`Table` profile.
+MAX_TABLE_ROWS = 100_000
+
+
 class Profile:
     """Base class of the input profiles (see the module docstring)."""
 
@@ -295,6 +299,9 @@ class Table(_PiecewiseLinear):
 
     def __post_init__(self) -> None:
         where = f"table {self.source!r}" if self.source else "table"
+        if len(self.times) > MAX_TABLE_ROWS or len(self.values) > MAX_TABLE_ROWS:
+            raise ConfigError(f"{where}: {max(len(self.times), len(self.values))} rows; at most {MAX_TABLE_ROWS} "
+                              "are allowed (resample the profile)")
         tk = tuple(v.real(f"{where} time[{k}]", x, ge=0, unit="s") for k, x in enumerate(self.times))
         vk = tuple(v.real(f"{where} value[{k}]", x) for k, x in enumerate(self.values))
         if len(tk) == 0:
@@ -391,7 +398,7 @@ def parse_profile(spec: str, *, name: str = "profile") -> Profile:
         pass
     kind, _, rest = s.partition(":")
     kind = kind.lower()
-    if kind not in _FORMS:
+    if not isinstance(kind, str) or kind not in _FORMS:
         raise ConfigError(
             f"{name} = {spec!r}: unknown profile {kind!r}; use one of "
             + ", ".join(f"{k}:{f}" for k, (f, _, _) in _FORMS.items())
@@ -445,7 +452,7 @@ def profile_from_dict(data: Any, *, where: str = "profile") -> Profile:
             return Table(times=tuple(data.get("times", ())), values=tuple(data.get("values", ())))
         except (ConfigError, TypeError) as exc:
             raise ConfigError(f"{where}: {exc}") from None
-    if kind not in _DICT_KINDS:
+    if not isinstance(kind, str) or kind not in _DICT_KINDS:
         raise ConfigError(
             f"{where}.kind = {kind!r}: expected one of {', '.join([*_DICT_KINDS, 'table'])}"
         )

@@ -6,7 +6,7 @@ Layout (every key is checked; unknown keys are rejected with their name)::
     terrain = "firm"                # preset, a terrain TOML path, or a table
     t_end = 50.0                    # s
     dt = 0.05                       # output interval, s
-    method = "LSODA"                # solve_ivp method, or compiled: "ros23", "dopri5", "rk4"
+    method = "LSODA"                # solve_ivp method, or compiled: "ros4", "ros23", "dopri5", "rk4"
     rtol = 1e-6
     atol = 1e-8
 
@@ -51,7 +51,7 @@ from .drivers import Drive, Steer, drive_from_dict, steer_from_dict
 from .errors import ConfigError
 from .io import read_toml
 from .results import SimulationResult
-from .simulate import METHODS, ArticulationLimit, Event, LiftOff, Stall, simulate
+from .simulate import METHODS, ArticulationLimit, Event, LiftOff, SimulationError, Stall, simulate
 from .terrain import Terrain, load_terrain, terrain_from_dict
 from .vehicle import Vehicle, load_vehicle, vehicle_from_dict
 
@@ -102,7 +102,10 @@ class Scenario:
         kwargs: dict[str, Any] = dict(x0=self.initial or None, dt=self.dt, method=self.method, rtol=self.rtol,
                                       atol=self.atol, events=self.events)
         kwargs.update(overrides)
-        return simulate(self.vehicle, self.terrain, self.drive, self.steer, self.t_end, **kwargs)
+        try:
+            return simulate(self.vehicle, self.terrain, self.drive, self.steer, self.t_end, **kwargs)
+        except SimulationError as exc:
+            raise SimulationError(f"scenario {self.name or '(unnamed)'}: {exc}") from None
 
 
 def _resolve_files(obj: Any, base: Path) -> Any:
@@ -164,14 +167,18 @@ def scenario_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] = "
     b = Path(base)
     v.check_keys(where, data, _TOP, {"vehicle", "terrain", "t_end", "drive", "steer"})
     data = _resolve_files(data, b)
-    veh = _vehicle(data["vehicle"], b, f"{where}: [vehicle]")
-    ter = _terrain(data["terrain"], b, f"{where}: [terrain]")
+    try:
+        veh = _vehicle(data["vehicle"], b, f"{where}: [vehicle]")
+        ter = _terrain(data["terrain"], b, f"{where}: [terrain]")
+    except ConfigError as exc:
+        msg = str(exc)
+        raise ConfigError(msg if msg.startswith(where) else f"{where}: {msg}") from None
     drive = drive_from_dict(data["drive"], where=f"{where}: [drive]")
     steer = steer_from_dict(data["steer"], where=f"{where}: [steer]")
     t_end = v.real(f"{where}: t_end", data["t_end"], gt=0, le=1e7, unit="s")
     dt = v.real(f"{where}: dt", data.get("dt", 0.05), gt=0, le=t_end, unit="s")
     method = data.get("method", "LSODA")
-    if method not in METHODS and method not in COMPILED_METHODS:
+    if not isinstance(method, str) or (method not in METHODS and method not in COMPILED_METHODS):
         raise ConfigError(f"{where}: method = {method!r}: expected one of "
                           f"{', '.join((*METHODS, *COMPILED_METHODS))}")
     rtol = v.real(f"{where}: rtol", data.get("rtol", 1e-6), gt=0, lt=1)

@@ -275,8 +275,8 @@ def simulate(
     method : str, optional
         A solve_ivp method (:data:`METHODS`; default ``"LSODA"``: regularised
         friction makes the problem mildly stiff), or a compiled one
-        (:data:`atvsim.compiled.COMPILED_METHODS`: ``"ros23"``, ``"dopri5"``,
-        ``"rk4"``), whose whole time loop runs in compiled code.
+        (:data:`atvsim.compiled.COMPILED_METHODS`: ``"ros4"``, ``"ros23"``,
+        ``"dopri5"``, ``"rk4"``), whose whole time loop runs in compiled code.
     rtol, atol, max_step : float, optional
         Integrator settings.
     events : sequence of Event, optional
@@ -374,7 +374,9 @@ def simulate(
             message = next(r.message for r in records if r.terminal and r.time == t_stop)
             break
         success, status = False, "failed"
-        message = f"solver failed in [{ta:g}, {tb:g}] s: {sol.message}"
+        t_fail = float(sol.t[-1]) if sol.t.size else ta
+        message = (f"solver {method!r} failed after t = {t_fail:.6g} s (the last output) in [{ta:g}, {tb:g}] s: "
+                   f"{sol.message} (the compiled methods report the step size)")
         if raise_on_failure:
             raise SimulationError(message)
         times.append(sol.t[:n_keep])  # what was computed before the failure

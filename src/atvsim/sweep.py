@@ -6,7 +6,7 @@ A sweep file (TOML)::
     [sweep]
     kind = "grid"                       # "grid" or "monte-carlo"
     chunk_size = 200                    # runs per chunk (a chunk is one Dask task)
-    method = "ros23"                    # compiled method; rtol, atol, h as in atvsim.simulate
+    method = "ros4"                     # compiled method; rtol, atol, h as in atvsim.simulate
     runs = 10000                        # monte-carlo only
     seed = 1                            # monte-carlo only
     [parameters]                        # parameter paths as in atvsim.batch
@@ -85,7 +85,7 @@ class SweepSpec:
     runs: int
     chunk_size: int
     seed: int = 0
-    method: str = "ros23"
+    method: str = "ros4"
     rtol: float = 1e-6
     atol: float = 1e-8
     h: float = 0.0
@@ -121,7 +121,7 @@ def _distribution(key: str, val: Any, where: str) -> dict[str, Any]:
         raise ConfigError(f"{w} = {val!r}: monte-carlo takes {{ distribution = \"uniform\" | \"normal\" | "
                           "\"lognormal\" | \"choice\", ... }")
     dist = val["distribution"]
-    if dist not in _DISTRIBUTIONS:
+    if not isinstance(dist, str) or dist not in _DISTRIBUTIONS:
         raise ConfigError(f"{w}: distribution = {dist!r}: expected one of {', '.join(_DISTRIBUTIONS)}")
     need = set(_DISTRIBUTIONS[dist])
     v.check_keys(w, val, need | {"distribution"}, need | {"distribution"})
@@ -159,11 +159,11 @@ def sweep_spec_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] =
     v.check_keys(f"{where}: [sweep]", sw, {"kind", "chunk_size", "method", "rtol", "atol", "h", "runs", "seed"},
                  {"kind"})
     kind = sw["kind"]
-    if kind not in ("grid", "monte-carlo"):
+    if not isinstance(kind, str) or kind not in ("grid", "monte-carlo"):
         raise ConfigError(f"{where}: [sweep] kind = {kind!r}: expected \"grid\" or \"monte-carlo\"")
     chunk = v.integer(f"{where}: [sweep] chunk_size", sw.get("chunk_size", 200), ge=1, le=1_000_000)
-    method = sw.get("method", scenario.method if scenario.method in COMPILED_METHODS else "ros23")
-    if method not in COMPILED_METHODS:
+    method = sw.get("method", scenario.method if scenario.method in COMPILED_METHODS else "ros4")
+    if not isinstance(method, str) or method not in COMPILED_METHODS:
         raise ConfigError(f"{where}: [sweep] method = {method!r}: sweeps run compiled methods: "
                           f"{', '.join(COMPILED_METHODS)}")
     rtol = v.real(f"{where}: [sweep] rtol", sw.get("rtol", scenario.rtol), gt=0, lt=1)
@@ -185,14 +185,20 @@ def sweep_spec_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] =
         seed = v.integer(f"{where}: [sweep] seed", sw.get("seed", 0), ge=0, le=2**63 - 1)
         for key, val in params_in.items():
             params[key] = _distribution(key, val, where)
-    # every parameter path must be valid for the base model: try the first run
+    # every parameter path must be valid for the base model: try the first run, and on a grid
+    # every value of every parameter (Monte Carlo samples that fall outside a parameter's range
+    # become runs with status "invalid")
     spec = SweepSpec(scenario=scenario, kind=kind, parameters=params, runs=runs, chunk_size=chunk, seed=seed,
                      method=method, rtol=rtol, atol=atol, h=h)
     first = chunk_parameters(spec, 0, limit=1)
     from .batch import apply_parameters
 
-    apply_parameters(scenario.vehicle, scenario.terrain, scenario.drive, scenario.steer,
-                     {k: col[0] for k, col in first.items()}, where=f"{where}: [parameters]")
+    base = (scenario.vehicle, scenario.terrain, scenario.drive, scenario.steer)
+    apply_parameters(*base, {k: col[0] for k, col in first.items()}, where=f"{where}: [parameters]")
+    if kind == "grid":
+        for key, vals in params.items():
+            for val in vals:
+                apply_parameters(*base, {key: val}, where=f"{where}: [parameters]")
     source = json.dumps({"scenario": sc_source, "kind": kind, "parameters": params, "runs": runs, "chunk": chunk,
                          "seed": seed, "method": method, "rtol": rtol, "atol": atol, "h": h}, sort_keys=True)
     return SweepSpec(scenario=scenario, kind=kind, parameters=params, runs=runs, chunk_size=chunk, seed=seed,
@@ -253,7 +259,7 @@ def run_chunk(spec: SweepSpec, k: int, threads: int | None = 1) -> pd.DataFrame:
     sc = spec.scenario
     res = simulate_batch(sc.vehicle, sc.terrain, sc.drive, sc.steer, sc.t_end, vary=cols, x0=sc.initial or None,
                          method=spec.method, rtol=spec.rtol, atol=spec.atol, h=spec.h, events=sc.events,
-                         threads=threads)
+                         threads=threads, invalid="record")
     df = res.summary
     df["run"] = df["run"] + k * spec.chunk_size
     df.insert(0, "chunk", k)

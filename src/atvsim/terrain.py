@@ -228,7 +228,7 @@ def terrain_from_dict(data: Any, *, where: str = "terrain") -> Terrain:
     if not isinstance(data, dict):
         raise ConfigError(f"{where}: expected a table with a 'kind' key, got {data!r}")
     kind = data.get("kind")
-    if kind not in _REGISTRY:
+    if not isinstance(kind, str) or kind not in _REGISTRY:
         raise ConfigError(f"{where}.kind = {kind!r}: expected one of {', '.join(_REGISTRY)}")
     cls = _REGISTRY[kind]
     fields = {f.name for f in dataclasses.fields(cls)}

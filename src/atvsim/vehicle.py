@@ -39,6 +39,12 @@ __all__ = [
 MAX_ROAD_WHEELS = 64
 
 
+#: Largest unit mass accepted as physical, kg (1000 t).
+MAX_MASS = 1.0e6
+#: Largest length, height or gauge accepted as physical, m.
+MAX_LENGTH = 100.0
+
+
 @dataclass(frozen=True, kw_only=True)
 class Unit:
     """One tracked unit (front or rear body) of an articulated tracked vehicle.
@@ -73,13 +79,14 @@ class Unit:
 
     def __post_init__(self) -> None:
         s = object.__setattr__
-        s(self, "mass", v.real("mass", self.mass, gt=0, unit="kg"))
-        s(self, "contact_length", v.real("contact_length", self.contact_length, gt=0, unit="m"))
-        s(self, "cg_height", v.real("cg_height", self.cg_height, ge=0, unit="m"))
-        s(self, "joint_distance", v.real("joint_distance", self.joint_distance, gt=0, unit="m"))
+        s(self, "mass", v.real("mass", self.mass, gt=0, le=MAX_MASS, unit="kg"))
+        s(self, "contact_length", v.real("contact_length", self.contact_length, gt=0, le=MAX_LENGTH, unit="m"))
+        s(self, "cg_height", v.real("cg_height", self.cg_height, ge=0, le=MAX_LENGTH, unit="m"))
+        s(self, "joint_distance", v.real("joint_distance", self.joint_distance, gt=0, le=MAX_LENGTH, unit="m"))
         s(self, "road_wheels", v.integer("road_wheels", self.road_wheels, ge=2, le=MAX_ROAD_WHEELS))
         if self.yaw_inertia is not None:
-            s(self, "yaw_inertia", v.real("yaw_inertia", self.yaw_inertia, gt=0, unit="kg m^2"))
+            s(self, "yaw_inertia", v.real("yaw_inertia", self.yaw_inertia, gt=0, le=MAX_MASS * MAX_LENGTH**2,
+                                          unit="kg m^2"))
 
     def road_wheel_positions(self) -> np.ndarray:
         """Longitudinal positions x_k of the road wheels in the body frame, m.
@@ -93,6 +100,9 @@ class Unit:
 
 
 _UNIT_FIELDS = [f.name for f in dataclasses.fields(Unit)]
+
+#: Largest CG or joint height, in gauges, accepted as physical.
+MAX_HEIGHT_OVER_GAUGE = 4.0
 
 #: paper symbol -> (unit attribute or None for vehicle-level, field name)
 _SYMBOLS: dict[str, tuple[str | None, str]] = {
@@ -156,12 +166,21 @@ class Vehicle:
         for role in ("front", "rear"):
             if not isinstance(getattr(self, role), Unit):
                 raise ConfigError(f"{role} = {getattr(self, role)!r}: expected an atvsim.Unit")
-        object.__setattr__(self, "gauge", v.real("gauge (B)", self.gauge, gt=0, unit="m"))
+        object.__setattr__(self, "gauge", v.real("gauge (B)", self.gauge, gt=0, le=MAX_LENGTH, unit="m"))
         object.__setattr__(
-            self, "joint_height", v.real("joint_height (hH)", self.joint_height, ge=0, unit="m")
+            self, "joint_height", v.real("joint_height (hH)", self.joint_height, ge=0, le=MAX_LENGTH, unit="m")
         )
         for name in ("name", "source", "notes"):
             v.text(name, getattr(self, name))
+        # beyond physical sense: a height above MAX_HEIGHT_OVER_GAUGE gauges tips over at a lateral
+        # acceleration below g B / (2 h) = g / 8 (rigid-vehicle estimate)
+        limit = MAX_HEIGHT_OVER_GAUGE * self.gauge
+        for label, h in (("front.cg_height (h1c)", self.front.cg_height), ("rear.cg_height (h2c)", self.rear.cg_height),
+                         ("joint_height (hH)", self.joint_height)):
+            if h > limit:
+                raise ConfigError(f"{label} = {h!r} m is more than {MAX_HEIGHT_OVER_GAUGE:g} x the gauge B = "
+                                  f"{self.gauge!r} m (it would tip over at a lateral acceleration below g/8); "
+                                  f"allowed: 0 to {limit:g} m")
 
     # ------------------------------------------------------------------ symbols
     @classmethod
@@ -233,7 +252,9 @@ class Vehicle:
                 try:
                     top[role] = dataclasses.replace(base, **ch)
                 except ConfigError as exc:
-                    raise ConfigError(f"{role}.{exc}") from None
+                    field = str(exc).split(" ", 1)[0]
+                    sym = _SYMBOL_OF.get((role, field))
+                    raise ConfigError(f"{sym + ': ' if sym else ''}{role}.{exc}") from None
         return dataclasses.replace(self, **top)
 
     def yaw_inertia(self, unit: str) -> float:

@@ -12,6 +12,10 @@ Three methods, all with output at requested times and event location:
   continuous extension (MATLAB's ode23s); Jacobian by finite differences.
   Regularised Coulomb friction makes the problem mildly stiff: this method's
   step is set by accuracy, not by stability.
+- ``METHOD_ROS4``: Shampine's (1982) L-stable Rosenbrock 4(3) method (the
+  parameters of Press et al., *Numerical Recipes*, sec. 16.6), Jacobian by
+  finite differences at every step, cubic Hermite output. At equal accuracy
+  the cheapest method here for this model.
 
 With ``fixed_step`` the adaptive methods run at a constant step (no error
 control): the tests use that to measure each method's order.
@@ -41,6 +45,7 @@ from ._jit import inline, jit, jit_parallel, prange
 METHOD_RK4 = 0
 METHOD_DOPRI5 = 1
 METHOD_ROS23 = 2
+METHOD_ROS4 = 3
 
 STATUS_COMPLETED = 0
 STATUS_EVENT = 1
@@ -86,9 +91,21 @@ D1, D3, D4, D5, D6, D7 = (-12715105075.0 / 11282082432.0, 87487479700.0 / 327004
 RD = 1.0 / (2.0 + math.sqrt(2.0))
 RE32 = 6.0 + math.sqrt(2.0)
 
+# Rosenbrock 4(3) of Shampine (1982), in the form of Press et al., Numerical Recipes, sec. 16.6
+G4 = 0.5
+G4_A21, G4_A31, G4_A32 = 2.0, 48.0 / 25.0, 6.0 / 25.0
+G4_C21, G4_C31, G4_C32 = -8.0, 372.0 / 25.0, 12.0 / 5.0
+G4_C41, G4_C42, G4_C43 = -112.0 / 125.0, -54.0 / 125.0, -2.0 / 5.0
+G4_B1, G4_B2, G4_B3, G4_B4 = 19.0 / 9.0, 0.5, 25.0 / 108.0, 125.0 / 108.0
+G4_E1, G4_E2, G4_E3, G4_E4 = 17.0 / 54.0, 7.0 / 36.0, 0.0, 125.0 / 108.0
+G4_C1X, G4_C2X, G4_C3X, G4_C4X = 0.5, -1.5, 121.0 / 50.0, 29.0 / 250.0
+G4_A2X, G4_A3X = 1.0, 3.0 / 5.0
+
 N = S.N_STATE
 #: Accepted steps between Jacobian refreshes of the Rosenbrock method.
 JAC_AGE = 4
+#: The same for the 4th-order Rosenbrock method (not a W-method: a stale Jacobian costs accuracy).
+JAC_AGE_ROS4 = 1
 
 
 @inline
@@ -99,7 +116,7 @@ def _stage_time(t, t_stop):
     return t
 
 
-@inline
+@jit
 def _f(p, c, t, t_stop, x, xe, u, z, dx, info, ws):
     """One right-hand side evaluation; returns FAIL_* (0 if fine)."""
     info[INFO_NFEV] += 1.0
@@ -201,6 +218,239 @@ def _crossed(g0, g1, direction):
 
 
 @jit
+def _step_dopri5(p, c, t, hh, tn, t_stop, x, f0, xn, f1, K, ytmp, xe2, u2, z2, info, ws, rtol, atol, fixed):
+    """One Dormand-Prince step; K rows 0..4 hold k2..k6. Returns (fail, error norm)."""
+    k2, k3, k4, k5, k6 = K[0], K[1], K[2], K[3], K[4]
+    for i in range(N):
+        ytmp[i] = x[i] + hh * A21 * f0[i]
+    fail = _f(p, c, t + C2 * hh, t_stop, ytmp, xe2, u2, z2, k2, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        ytmp[i] = x[i] + hh * (A31 * f0[i] + A32 * k2[i])
+    fail = _f(p, c, t + C3 * hh, t_stop, ytmp, xe2, u2, z2, k3, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        ytmp[i] = x[i] + hh * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
+    fail = _f(p, c, t + C4 * hh, t_stop, ytmp, xe2, u2, z2, k4, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        ytmp[i] = x[i] + hh * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
+    fail = _f(p, c, t + C5 * hh, t_stop, ytmp, xe2, u2, z2, k5, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        ytmp[i] = x[i] + hh * (A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
+    fail = _f(p, c, tn, t_stop, ytmp, xe2, u2, z2, k6, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        xn[i] = x[i] + hh * (A71 * f0[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
+    fail = _f(p, c, tn, t_stop, xn, xe2, u2, z2, f1, info, ws)
+    if fail != FAIL_NONE or fixed:
+        return fail, 0.0
+    for i in range(N):
+        ytmp[i] = hh * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f1[i])
+    return FAIL_NONE, _norm(ytmp, x, xn, rtol, atol)
+
+
+@jit
+def _jacobian(p, c, t, t_stop, x, xe, f0, J, Tv, ytmp, fx, xe2, u2, z2, info, ws):
+    """Finite-difference Jacobian (x1, y1 do not enter f; theta1 only the world velocity) and df/dt."""
+    mode = C.mode_of(c)
+    for i in range(N):
+        for jj in range(N):
+            J[i, jj] = 0.0
+    th = x[S.THETA1]
+    J[S.X1, S.THETA1] = -xe[S.V1X] * math.sin(th) - xe[S.V1Y] * math.cos(th)
+    J[S.Y1, S.THETA1] = xe[S.V1X] * math.cos(th) - xe[S.V1Y] * math.sin(th)
+    for jj in range(3, N):
+        if mode == S.MODE_PRESCRIBED and (jj == S.ALPHA or jj == S.DALPHA):
+            continue
+        if jj == S.SPEED_ERROR_INTEGRAL and int(c[C.DRIVE_KIND]) != C.DRIVE_SPEED_HOLD:
+            continue
+        dlt = 1e-7 * max(1.0, abs(x[jj]))
+        for i in range(N):
+            ytmp[i] = x[i]
+        ytmp[jj] += dlt
+        fail = _f(p, c, t, t_stop, ytmp, xe2, u2, z2, fx, info, ws)
+        if fail != FAIL_NONE:
+            return fail
+        for i in range(N):
+            J[i, jj] = (fx[i] - f0[i]) / dlt
+    dt_ = 1e-7 * max(1.0, abs(t))
+    if t + dt_ >= t_stop:
+        dt_ = 0.5 * (t_stop - t)
+    fail = _f(p, c, t + dt_, t_stop, x, xe2, u2, z2, fx, info, ws)
+    for i in range(N):
+        Tv[i] = (fx[i] - f0[i]) / dt_
+    return fail
+
+
+@jit
+def _step_ros23(p, c, t, hh, tn, t_stop, x, f0, xn, f1, K, ytmp, xe2, u2, z2, info, ws, rtol, atol, fixed,
+                J, Tv, W, piv):
+    """One Rosenbrock 2(3) step with the Jacobian ``J``, ``Tv``; K rows: k1, k2, k3, F1.
+    Returns (fail, error norm)."""
+    k1, k2, k3, F1 = K[0], K[1], K[2], K[3]
+    for i in range(N):
+        for jj in range(N):
+            W[i, jj] = -hh * RD * J[i, jj]
+        W[i, i] += 1.0
+    if not _lu(W, piv, N):
+        return FAIL_SINGULAR, 0.0
+    for i in range(N):
+        k1[i] = f0[i] + hh * RD * Tv[i]
+    _lu_solve(W, piv, k1, N)
+    for i in range(N):
+        ytmp[i] = x[i] + 0.5 * hh * k1[i]
+    fail = _f(p, c, t + 0.5 * hh, t_stop, ytmp, xe2, u2, z2, F1, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        k2[i] = F1[i] - k1[i]
+    _lu_solve(W, piv, k2, N)
+    for i in range(N):
+        k2[i] += k1[i]
+        xn[i] = x[i] + hh * k2[i]
+    fail = _f(p, c, tn, t_stop, xn, xe2, u2, z2, f1, info, ws)
+    if fail != FAIL_NONE or fixed:
+        return fail, 0.0
+    for i in range(N):
+        k3[i] = f1[i] - RE32 * (k2[i] - F1[i]) - 2.0 * (k1[i] - f0[i]) + hh * RD * Tv[i]
+    _lu_solve(W, piv, k3, N)
+    for i in range(N):
+        ytmp[i] = hh / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i])
+    return FAIL_NONE, _norm(ytmp, x, xn, rtol, atol)
+
+
+@jit
+def _step_ros4(p, c, t, hh, tn, t_stop, x, f0, xn, f1, K, ytmp, xe2, u2, z2, info, ws, rtol, atol, fixed,
+               J, Tv, W, piv):
+    """One Rosenbrock 4(3) step (Shampine); K rows g1..g4, row 4 the stage derivative.
+    Returns (fail, error norm)."""
+    g1, g2, g3, g4, fs = K[0], K[1], K[2], K[3], K[4]
+    gh = G4 * hh
+    for i in range(N):
+        for jj in range(N):
+            W[i, jj] = -gh * J[i, jj]
+        W[i, i] += 1.0
+    if not _lu(W, piv, N):
+        return FAIL_SINGULAR, 0.0
+    # (1/(gamma h) - J) g = r  <=>  W g = gamma h r
+    for i in range(N):
+        g1[i] = gh * (f0[i] + hh * G4_C1X * Tv[i])
+    _lu_solve(W, piv, g1, N)
+    for i in range(N):
+        ytmp[i] = x[i] + G4_A21 * g1[i]
+    fail = _f(p, c, t + G4_A2X * hh, t_stop, ytmp, xe2, u2, z2, fs, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        g2[i] = gh * (fs[i] + hh * G4_C2X * Tv[i] + G4_C21 * g1[i] / hh)
+    _lu_solve(W, piv, g2, N)
+    for i in range(N):
+        ytmp[i] = x[i] + G4_A31 * g1[i] + G4_A32 * g2[i]
+    fail = _f(p, c, t + G4_A3X * hh, t_stop, ytmp, xe2, u2, z2, fs, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        g3[i] = gh * (fs[i] + hh * G4_C3X * Tv[i] + (G4_C31 * g1[i] + G4_C32 * g2[i]) / hh)
+    _lu_solve(W, piv, g3, N)
+    for i in range(N):
+        g4[i] = gh * (fs[i] + hh * G4_C4X * Tv[i] + (G4_C41 * g1[i] + G4_C42 * g2[i] + G4_C43 * g3[i]) / hh)
+    _lu_solve(W, piv, g4, N)
+    for i in range(N):
+        xn[i] = x[i] + G4_B1 * g1[i] + G4_B2 * g2[i] + G4_B3 * g3[i] + G4_B4 * g4[i]
+    fail = _f(p, c, tn, t_stop, xn, xe2, u2, z2, f1, info, ws)
+    if fail != FAIL_NONE or fixed:
+        return fail, 0.0
+    for i in range(N):
+        ytmp[i] = G4_E1 * g1[i] + G4_E2 * g2[i] + G4_E3 * g3[i] + G4_E4 * g4[i]
+    return FAIL_NONE, _norm(ytmp, x, xn, rtol, atol)
+
+
+@jit
+def _step_rk4(p, c, t, hh, tn, t_stop, x, f0, xn, f1, K, ytmp, xe2, u2, z2, info, ws):
+    """One classical Runge-Kutta step; K rows 0..2 hold k2..k4. Returns (fail, 0)."""
+    k2, k3, k4 = K[0], K[1], K[2]
+    for i in range(N):
+        ytmp[i] = x[i] + 0.5 * hh * f0[i]
+    fail = _f(p, c, t + 0.5 * hh, t_stop, ytmp, xe2, u2, z2, k2, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        ytmp[i] = x[i] + 0.5 * hh * k2[i]
+    fail = _f(p, c, t + 0.5 * hh, t_stop, ytmp, xe2, u2, z2, k3, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        ytmp[i] = x[i] + hh * k3[i]
+    fail = _f(p, c, tn, t_stop, ytmp, xe2, u2, z2, k4, info, ws)
+    if fail != FAIL_NONE:
+        return fail, 0.0
+    for i in range(N):
+        xn[i] = x[i] + hh / 6.0 * (f0[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    return _f(p, c, tn, t_stop, xn, xe2, u2, z2, f1, info, ws), 0.0
+
+
+@jit
+def _dense_data(method, hh, x, xn, f0, f1, K, dense):
+    """Dense-output data of the step just accepted."""
+    if method == METHOD_DOPRI5:
+        for i in range(N):
+            dy = xn[i] - x[i]
+            bspl = hh * f0[i] - dy
+            dense[0, i] = x[i]
+            dense[1, i] = dy
+            dense[2, i] = bspl
+            dense[3, i] = dy - hh * f1[i] - bspl
+            dense[4, i] = hh * (D1 * f0[i] + D3 * K[1, i] + D4 * K[2, i] + D5 * K[3, i] + D6 * K[4, i]
+                                + D7 * f1[i])
+    elif method == METHOD_ROS23:
+        for i in range(N):
+            dense[0, i] = x[i]
+            dense[1, i] = hh * K[0, i]
+            dense[2, i] = hh * K[1, i]
+    else:
+        for i in range(N):
+            dense[0, i] = x[i]
+            dense[1, i] = xn[i]
+            dense[2, i] = hh * f0[i]
+            dense[3, i] = hh * f1[i]
+
+
+@jit
+def _locate(p, c, method, dense, t, hh, t_stop, k, ga, gb, direction, ytmp, xe, u, z, ftmp, info, ws):
+    """Fraction of the step where event ``k`` crosses zero (Illinois method on the dense output)."""
+    sa, sb = 0.0, 1.0
+    side = 0
+    for _ in range(80):
+        if sb - sa < 1e-13:
+            break
+        sm = (sa * gb - sb * ga) / (gb - ga) if gb != ga else 0.5 * (sa + sb)
+        if not (sa < sm < sb):
+            sm = 0.5 * (sa + sb)
+        _dense(method, dense, sm, hh, ytmp)
+        tm = t + sm * hh
+        _f(p, c, tm, t_stop, ytmp, xe, u, z, ftmp, info, ws)
+        gm = C.event_value(p, c, k, tm, xe, u, z)
+        if _crossed(ga, gm, direction) or gm == 0.0:
+            sb, gb = sm, gm
+            if side == -1:
+                ga *= 0.5
+            side = -1
+        else:
+            sa, ga = sm, gm
+            if side == 1:
+                gb *= 0.5
+            side = 1
+    return sb
+
+
+@jit
 def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, max_step, max_steps,
               fixed_step, y_out, x_final, ev_out, info):
     """Integrate from ``t0`` to ``t_end``; see the module docstring.
@@ -221,7 +471,7 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
         Times where the inputs have kinks or jumps, s (any order; outside
         (t0, t_end) ignored).
     method : int
-        METHOD_RK4, METHOD_DOPRI5 or METHOD_ROS23.
+        METHOD_RK4, METHOD_DOPRI5, METHOD_ROS23 or METHOD_ROS4.
     rtol, atol : float
         Tolerances (adaptive methods).
     h_init : float
@@ -244,7 +494,6 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
     for i in range(INFO_SIZE):
         info[i] = 0.0
     info[INFO_EVENT] = -1.0
-    info[INFO_MIN_MARGIN] = math.inf
     n_out = t_out.shape[0]
     ev_cap = ev_out.shape[0]
     xe = np.empty(N)
@@ -254,18 +503,13 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
     xn = np.empty(N)
     f0 = np.empty(N)
     f1 = np.empty(N)
-    k2 = np.empty(N)
-    k3 = np.empty(N)
-    k4 = np.empty(N)
-    k5 = np.empty(N)
-    k6 = np.empty(N)
+    K = np.empty((5, N))
     ytmp = np.empty(N)
-    err = np.empty(N)
     dense = np.empty((5, N))
     W = np.empty((N, N))
     J = np.zeros((N, N))
     piv = np.empty(N, dtype=np.int64)
-    Tv = np.empty(N)
+    Tv = np.zeros(N)
     fx = np.empty(N)
     xe2 = np.empty(N)
     u2 = np.empty(S.N_INPUT)
@@ -282,9 +526,8 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
         if t0 < b < t_end:
             bk[nb] = b
             nb += 1
-    bs = np.sort(bk[:nb])
     stops = np.empty(nb + 1)
-    stops[:nb] = bs
+    stops[:nb] = np.sort(bk[:nb])
     stops[nb] = t_end
 
     t = t0
@@ -293,38 +536,35 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
         for i in range(N):
             y_out[j_out, i] = x[i]
         j_out += 1
-    # first evaluation (right-continuous at t0)
-    fail = _f(p, c, t, math.inf, x, xe, u, z, f0, info, ws)
+    fail = _f(p, c, t, math.inf, x, xe, u, z, f0, info, ws)  # right-continuous at t0
     if fail != FAIL_NONE:
         info[INFO_STATUS] = STATUS_FAILED
         info[INFO_FAIL] = fail
         info[INFO_T] = t
-        for i in range(N):
-            x_final[i] = x[i]
+        x_final[:] = x
         info[INFO_N_OUT] = j_out
         return
     info[INFO_MAX_ABS_M] = abs(C.steer_moment_of(c, u, z))
     info[INFO_MIN_MARGIN] = C.load_margin(p, c, xe, u, z)
     pw_prev = C.track_power(p, xe, u)
-    mode = C.mode_of(c)
     for k in range(C.N_EVENTS):
         if _event_active(c, k):
             gprev[k] = C.event_value(p, c, k, t, xe, u, z)
 
+    adaptive = method != METHOD_RK4 and not fixed_step
     h = h_init
-    if method != METHOD_RK4 and not fixed_step:
-        if h <= 0.0:  # first step from the scales of y and f (Hairer's heuristic, simplified)
-            d0 = 0.0
-            d1 = 0.0
-            for i in range(N):
-                sc = atol + rtol * abs(x[i])
-                d0 += (x[i] / sc) ** 2
-                d1 += (f0[i] / sc) ** 2
-            d0 = math.sqrt(d0 / N)
-            d1 = math.sqrt(d1 / N)
-            h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    if adaptive and h <= 0.0:  # first step from the scales of y and f (Hairer's heuristic, simplified)
+        d0 = 0.0
+        d1 = 0.0
+        for i in range(N):
+            sc = atol + rtol * abs(x[i])
+            d0 += (x[i] / sc) ** 2
+            d1 += (f0[i] / sc) ** 2
+        d0 = math.sqrt(d0 / N)
+        d1 = math.sqrt(d1 / N)
+        h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h = min(h, max_step)
-    order = 5.0 if method == METHOD_DOPRI5 else 3.0
+    order = 5.0 if method == METHOD_DOPRI5 else (4.0 if method == METHOD_ROS4 else 3.0)
     seg = 0
     nsteps = 0
     status = STATUS_COMPLETED
@@ -336,7 +576,6 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
         if t >= t_stop:
             seg += 1
             continue
-        # step within [t, t_stop]
         remaining = t_stop - t
         hh = min(h, remaining, max_step)
         last = False
@@ -346,119 +585,29 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
         if nsteps >= max_steps:
             failed = FAIL_MAX_STEPS
             break
-        # ---------------------------------------------------------------- one step
-        fail = FAIL_NONE
-        errn = 0.0
         tn = t_stop if last else t + hh
+        # ---------------------------------------------------------------- one step
         if method == METHOD_DOPRI5:
-            for i in range(N):
-                ytmp[i] = x[i] + hh * A21 * f0[i]
-            fail = _f(p, c, t + C2 * hh, t_stop, ytmp, xe2, u2, z2, k2, info, ws)
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    ytmp[i] = x[i] + hh * (A31 * f0[i] + A32 * k2[i])
-                fail = _f(p, c, t + C3 * hh, t_stop, ytmp, xe2, u2, z2, k3, info, ws)
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    ytmp[i] = x[i] + hh * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
-                fail = _f(p, c, t + C4 * hh, t_stop, ytmp, xe2, u2, z2, k4, info, ws)
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    ytmp[i] = x[i] + hh * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-                fail = _f(p, c, t + C5 * hh, t_stop, ytmp, xe2, u2, z2, k5, info, ws)
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    ytmp[i] = x[i] + hh * (A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
-                fail = _f(p, c, tn, t_stop, ytmp, xe2, u2, z2, k6, info, ws)
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    xn[i] = x[i] + hh * (A71 * f0[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
-                fail = _f(p, c, tn, t_stop, xn, xe2, u2, z2, f1, info, ws)
-            if fail == FAIL_NONE and not fixed_step:
-                for i in range(N):
-                    err[i] = hh * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f1[i])
-                errn = _norm(err, x, xn, rtol, atol)
-        elif method == METHOD_ROS23:
-            # Jacobian by forward differences (x1, y1 do not enter f; theta1 only the world velocity),
-            # refreshed after a rejection, at a restart and every JAC_AGE steps: the method is a
-            # W-method (order 2 with any Jacobian), so a recent one is enough.
-            if jac_age >= JAC_AGE or rejected_last:
+            fail, errn = _step_dopri5(p, c, t, hh, tn, t_stop, x, f0, xn, f1, K, ytmp, xe2, u2, z2, info, ws,
+                                      rtol, atol, fixed_step)
+        elif method == METHOD_ROS23 or method == METHOD_ROS4:
+            # ros23 is a W-method (order 2 with any Jacobian): refresh J after a rejection, at a
+            # restart and every JAC_AGE steps; ros4 refreshes it every JAC_AGE_ROS4 steps
+            fail = FAIL_NONE
+            if jac_age >= (JAC_AGE if method == METHOD_ROS23 else JAC_AGE_ROS4) or rejected_last:
                 jac_age = 0
-                for i in range(N):
-                    for jj in range(N):
-                        J[i, jj] = 0.0
-                th = x[S.THETA1]
-                J[S.X1, S.THETA1] = -xe[S.V1X] * math.sin(th) - xe[S.V1Y] * math.cos(th)
-                J[S.Y1, S.THETA1] = xe[S.V1X] * math.cos(th) - xe[S.V1Y] * math.sin(th)
-                for jj in range(3, N):
-                    if mode == S.MODE_PRESCRIBED and (jj == S.ALPHA or jj == S.DALPHA):
-                        continue
-                    if jj == S.SPEED_ERROR_INTEGRAL and int(c[C.DRIVE_KIND]) != C.DRIVE_SPEED_HOLD:
-                        continue
-                    dlt = 1e-7 * max(1.0, abs(x[jj]))
-                    for i in range(N):
-                        ytmp[i] = x[i]
-                    ytmp[jj] += dlt
-                    fail = _f(p, c, t, t_stop, ytmp, xe2, u2, z2, fx, info, ws)
-                    if fail != FAIL_NONE:
-                        break
-                    for i in range(N):
-                        J[i, jj] = (fx[i] - f0[i]) / dlt
-                if fail == FAIL_NONE:
-                    dt_ = 1e-7 * max(1.0, abs(t))
-                    if t + dt_ >= t_stop:
-                        dt_ = 0.5 * (t_stop - t)
-                    fail = _f(p, c, t + dt_, t_stop, x, xe2, u2, z2, fx, info, ws)
-                    for i in range(N):
-                        Tv[i] = (fx[i] - f0[i]) / dt_
+                fail = _jacobian(p, c, t, t_stop, x, xe, f0, J, Tv, ytmp, fx, xe2, u2, z2, info, ws)
+            errn = 0.0
             if fail == FAIL_NONE:
-                for i in range(N):
-                    for jj in range(N):
-                        W[i, jj] = -hh * RD * J[i, jj]
-                    W[i, i] += 1.0
-                if not _lu(W, piv, N):
-                    fail = FAIL_SINGULAR
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    k2[i] = f0[i] + hh * RD * Tv[i]  # k1 -> k2 array
-                _lu_solve(W, piv, k2, N)
-                for i in range(N):
-                    ytmp[i] = x[i] + 0.5 * hh * k2[i]
-                fail = _f(p, c, t + 0.5 * hh, t_stop, ytmp, xe2, u2, z2, fx, info, ws)  # F1
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    k3[i] = fx[i] - k2[i]
-                _lu_solve(W, piv, k3, N)
-                for i in range(N):
-                    k3[i] += k2[i]  # k2 of the method
-                    xn[i] = x[i] + hh * k3[i]
-                fail = _f(p, c, tn, t_stop, xn, xe2, u2, z2, f1, info, ws)  # F2
-            if fail == FAIL_NONE:
-                if not fixed_step:
-                    for i in range(N):
-                        k4[i] = f1[i] - RE32 * (k3[i] - fx[i]) - 2.0 * (k2[i] - f0[i]) + hh * RD * Tv[i]
-                    _lu_solve(W, piv, k4, N)
-                    for i in range(N):
-                        err[i] = hh / 6.0 * (k2[i] - 2.0 * k3[i] + k4[i])
-                    errn = _norm(err, x, xn, rtol, atol)
-        else:  # RK4
-            for i in range(N):
-                ytmp[i] = x[i] + 0.5 * hh * f0[i]
-            fail = _f(p, c, t + 0.5 * hh, t_stop, ytmp, xe2, u2, z2, k2, info, ws)
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    ytmp[i] = x[i] + 0.5 * hh * k2[i]
-                fail = _f(p, c, t + 0.5 * hh, t_stop, ytmp, xe2, u2, z2, k3, info, ws)
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    ytmp[i] = x[i] + hh * k3[i]
-                fail = _f(p, c, tn, t_stop, ytmp, xe2, u2, z2, k4, info, ws)
-            if fail == FAIL_NONE:
-                for i in range(N):
-                    xn[i] = x[i] + hh / 6.0 * (f0[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-                fail = _f(p, c, tn, t_stop, xn, xe2, u2, z2, f1, info, ws)
+                if method == METHOD_ROS23:
+                    fail, errn = _step_ros23(p, c, t, hh, tn, t_stop, x, f0, xn, f1, K, ytmp, xe2, u2, z2, info,
+                                             ws, rtol, atol, fixed_step, J, Tv, W, piv)
+                else:
+                    fail, errn = _step_ros4(p, c, t, hh, tn, t_stop, x, f0, xn, f1, K, ytmp, xe2, u2, z2, info,
+                                            ws, rtol, atol, fixed_step, J, Tv, W, piv)
+        else:
+            fail, errn = _step_rk4(p, c, t, hh, tn, t_stop, x, f0, xn, f1, K, ytmp, xe2, u2, z2, info, ws)
         # ---------------------------------------------------------------- accept or reject
-        adaptive = method != METHOD_RK4 and not fixed_step
         if fail != FAIL_NONE or errn > 1.0 or not math.isfinite(errn):
             if not adaptive:
                 failed = fail if fail != FAIL_NONE else FAIL_NONFINITE
@@ -474,27 +623,7 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
                 break
             continue
         nsteps += 1
-        # dense-output data of this step
-        if method == METHOD_DOPRI5:
-            for i in range(N):
-                dy = xn[i] - x[i]
-                bspl = hh * f0[i] - dy
-                dense[0, i] = x[i]
-                dense[1, i] = dy
-                dense[2, i] = bspl
-                dense[3, i] = dy - hh * f1[i] - bspl
-                dense[4, i] = hh * (D1 * f0[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * f1[i])
-        elif method == METHOD_ROS23:
-            for i in range(N):
-                dense[0, i] = x[i]
-                dense[1, i] = hh * k2[i]
-                dense[2, i] = hh * k3[i]
-        else:
-            for i in range(N):
-                dense[0, i] = x[i]
-                dense[1, i] = xn[i]
-                dense[2, i] = hh * f0[i]
-                dense[3, i] = hh * f1[i]
+        _dense_data(method, hh, x, xn, f0, f1, K, dense)
         # events between t and tn (xe2, u2, z2 hold the evaluation at (tn, xn))
         t_term = math.inf
         k_term = -1
@@ -503,31 +632,10 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
                 continue
             gnew[k] = C.event_value(p, c, k, _stage_time(tn, t_stop), xe2, u2, z2)
             base = C.EVENT_BASE[k]
-            if _crossed(gprev[k], gnew[k], c[base + 2]):
-                # Illinois on the dense output
-                sa, sb = 0.0, 1.0
-                ga, gb = gprev[k], gnew[k]
-                side = 0
-                for _ in range(80):
-                    if sb - sa < 1e-13:
-                        break
-                    sm = (sa * gb - sb * ga) / (gb - ga) if gb != ga else 0.5 * (sa + sb)
-                    if not (sa < sm < sb):
-                        sm = 0.5 * (sa + sb)
-                    _dense(method, dense, sm, hh, ytmp)
-                    tm = t + sm * hh
-                    C.full_rhs(p, c, _stage_time(tm, t_stop), ytmp, xe, u, z, ftmp, ws)
-                    gm = C.event_value(p, c, k, tm, xe, u, z)
-                    if _crossed(ga, gm, c[base + 2]) or gm == 0.0:
-                        sb, gb = sm, gm
-                        if side == -1:
-                            ga *= 0.5
-                        side = -1
-                    else:
-                        sa, ga = sm, gm
-                        if side == 1:
-                            gb *= 0.5
-                        side = 1
+            direction = c[base + 2]
+            if _crossed(gprev[k], gnew[k], direction):
+                sb = _locate(p, c, method, dense, t, hh, t_stop, k, gprev[k], gnew[k], direction, ytmp, xe, u, z,
+                             ftmp, info, ws)
                 te = t + sb * hh
                 terminal = c[base + 1] > 0.5
                 n_ev = int(info[INFO_N_EVENTS])
@@ -542,18 +650,13 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
         t_reach = tn if k_term < 0 else t_term
         # outputs in (t, t_reach] (strictly before a terminal event)
         while j_out < n_out and (t_out[j_out] <= t_reach if k_term < 0 else t_out[j_out] < t_reach):
-            s = (t_out[j_out] - t) / hh
-            if s > 1.0:
-                s = 1.0
-            _dense(method, dense, s, hh, ytmp)
+            _dense(method, dense, min(1.0, (t_out[j_out] - t) / hh), hh, ytmp)
             for i in range(N):
                 y_out[j_out, i] = ytmp[i]
             j_out += 1
         if k_term >= 0:
-            _dense(method, dense, (t_term - t) / hh, hh, ytmp)
-            for i in range(N):
-                x[i] = ytmp[i]
-            C.full_rhs(p, c, _stage_time(t_term, t_stop), x, xe, u, z, ftmp, ws)
+            _dense(method, dense, (t_term - t) / hh, hh, x)
+            _f(p, c, t_term, t_stop, x, xe, u, z, ftmp, info, ws)
             pw = C.track_power(p, xe, u)
             info[INFO_ENERGY] += 0.5 * (pw_prev + pw) * (t_term - t)
             info[INFO_MAX_ABS_M] = max(info[INFO_MAX_ABS_M], abs(C.steer_moment_of(c, u, z)))
@@ -567,25 +670,16 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
         info[INFO_ENERGY] += 0.5 * (pw_prev + pw) * hh
         info[INFO_MAX_ABS_M] = max(info[INFO_MAX_ABS_M], abs(C.steer_moment_of(c, u2, z2)))
         info[INFO_MIN_MARGIN] = min(info[INFO_MIN_MARGIN], C.load_margin(p, c, xe2, u2, z2))
-        for k in range(C.N_EVENTS):
-            gprev[k] = gnew[k]
-        # advance
+        gprev[:] = gnew
         t = tn
-        for i in range(N):
-            x[i] = xn[i]
-            f0[i] = f1[i]
-        for i in range(N):
-            xe[i] = xe2[i]
-        for i in range(S.N_INPUT):
-            u[i] = u2[i]
-        for i in range(S.N_UNKNOWN):
-            z[i] = z2[i]
+        x[:] = xn
+        f0[:] = f1
+        xe[:] = xe2
+        u[:] = u2
+        z[:] = z2
         pw_prev = pw
         if adaptive:
-            if errn == 0.0:
-                fac = 5.0
-            else:
-                fac = min(5.0, max(0.2, 0.9 * errn ** (-1.0 / order)))
+            fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** (-1.0 / order)))
             if rejected_last:
                 fac = min(fac, 1.0)
             hnew = hh * fac
@@ -612,8 +706,7 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
     info[INFO_H] = h
     info[INFO_NSTEPS] = nsteps
     info[INFO_N_OUT] = j_out
-    for i in range(N):
-        x_final[i] = x[i]
+    x_final[:] = x
 
 
 @jit_parallel

@@ -1,0 +1,216 @@
+"""Every mistake in the corpus ``tests/bad_inputs/`` (and generated ones) gets exit status 2
+and one line naming the file, the key and the value; never a traceback. Plus NaN injection
+and interrupted writes."""
+
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from atvsim import ConfigError, preset
+from atvsim.cli import main
+from atvsim.drivers import PrescribedSteer, ThrustDrive
+from atvsim.io import atomic_write
+from atvsim.profiles import Profile
+from atvsim.scenario import scenario_from_dict
+from atvsim.simulate import SimulationError, simulate
+from atvsim.terrain import FirmGround
+
+CORPUS = Path(__file__).parent / "bad_inputs"
+FILES = sorted(CORPUS.glob("*.toml"))
+
+
+def header(path):
+    lines = path.read_bytes().decode("utf-8", errors="replace").splitlines()
+    kind = lines[0].split(":", 1)[1].strip()
+    expect = [e.strip() for e in lines[1].split(":", 1)[1].split("|")]
+    return kind, expect
+
+
+def command(kind, path, tmp):
+    if kind == "vehicle":
+        return ["kinematics", "--vehicle", str(path), "--alpha", "0.3"]
+    if kind == "terrain":
+        return ["steady", "--terrain", str(path), "--alpha", "0.3"]
+    if kind == "scenario":
+        return ["simulate", str(path), "--out", str(tmp / "out.csv")]
+    return ["sweep", str(path), "--out", str(tmp / "sweep"), "--scheduler", "synchronous", "--no-progress"]
+
+
+def test_corpus_is_large_and_covers_every_kind():
+    kinds = [header(p)[0] for p in FILES]
+    assert len(FILES) >= 30
+    assert {"vehicle", "terrain", "scenario", "sweep"} == set(kinds)
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)
+def test_malformed_file_is_one_clear_line(path, tmp_path, capsys):
+    kind, expect = header(path)
+    code = main(command(kind, path, tmp_path))
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert len(err.splitlines()) == 1, err
+    assert "Traceback" not in err
+    assert path.name in err, err  # the file is named
+    for needle in expect:
+        assert needle in err, (needle, err)
+    assert not (tmp_path / "out.csv").exists()  # nothing half-written
+
+
+def test_huge_table_is_refused(tmp_path, capsys):
+    n = 100_001
+    times = ", ".join(str(i) for i in range(n))
+    values = ", ".join("0.1" for _ in range(n))
+    f = tmp_path / "huge.toml"
+    f.write_text('vehicle = "paper-fig5"\nterrain = "firm"\nt_end = 5.0\n[drive]\nkind = "speed-hold"\nspeed = 1.0\n'
+                 f'[steer]\nmode = "prescribed"\nalpha = {{ kind = "table", times = [{times}], values = [{values}] }}\n')
+    assert main(["simulate", str(f), "--out", str(tmp_path / "o.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "100001 rows" in err and "huge.toml" in err and len(err.strip().splitlines()) == 1
+
+
+def test_real_process_prints_no_traceback(tmp_path):
+    for name in ("vehicle-latin1.toml", "scenario-unknown-drive-kind.toml", "sweep-bad-kind.toml"):
+        kind, expect = header(CORPUS / name)
+        r = subprocess.run([sys.executable, "-m", "atvsim.cli", *command(kind, CORPUS / name, tmp_path)],
+                           capture_output=True, text=True)
+        assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+        assert all(e in r.stderr for e in expect), r.stderr
+
+
+def test_the_api_raises_one_exception_family():
+    assert issubclass(ConfigError, ValueError)
+    with pytest.raises(ValueError, match="L2H"):
+        preset("paper-fig5").replace(L2H=-1.0)
+
+
+# ---------------------------------------------------------------- generated mistakes
+
+VALID = {"vehicle": "paper-fig5", "terrain": "firm", "t_end": 5.0, "dt": 0.1,
+         "drive": {"kind": "speed-hold", "speed": 1.0},
+         "steer": {"mode": "prescribed", "alpha": {"kind": "ramp", "start": 0.2, "stop": 0.5, "duration": 2.0}}}
+
+junk = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True, allow_infinity=True),
+                 st.text(max_size=8), st.lists(st.floats(allow_nan=True), max_size=3),
+                 st.dictionaries(st.text(max_size=5), st.integers(), max_size=2))
+
+
+def paths(d, prefix=()):
+    for k, val in d.items():
+        yield (*prefix, k)
+        if isinstance(val, dict):
+            yield from paths(val, (*prefix, k))
+
+
+ALL_PATHS = list(paths(VALID))
+
+
+def mutate(data, path, value, op):
+    import copy
+
+    out = copy.deepcopy(data)
+    node = out
+    for k in path[:-1]:
+        node = node[k]
+    if op == "drop":
+        node.pop(path[-1])
+    elif op == "add":
+        node[path[-1] + "_extra"] = value
+    else:
+        node[path[-1]] = value
+    return out
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(path=st.sampled_from(ALL_PATHS), value=junk, op=st.sampled_from(["drop", "add", "set"]))
+def test_fuzzed_scenarios_fail_cleanly_or_validate(path, value, op):
+    data = mutate(VALID, path, value, op)
+    try:
+        sc = scenario_from_dict(data, where="fuzz.toml")
+    except ConfigError as exc:
+        msg = str(exc)
+        assert msg.startswith("fuzz.toml") and "\n" not in msg
+        if op in ("drop", "add"):  # the key is named
+            assert path[-1] in msg
+        return
+    # accepted: every number it holds is finite and the run starts
+    assert math.isfinite(sc.t_end) and sc.t_end > 0
+
+
+@settings(max_examples=60, deadline=None)
+@given(field=st.sampled_from(["L1H", "L2H", "m1", "m2", "B", "h1c", "hH", "L1", "n1", "I1z"]),
+       value=st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-5, 5), st.text(max_size=4)))
+def test_fuzzed_vehicle_fields(field, value):
+    veh = preset("paper-fig5")
+    try:
+        out = veh.replace(**{field: value})
+    except ConfigError as exc:
+        assert field in str(exc) or field.rstrip("0123456789") in str(exc)
+        return
+    assert all(math.isfinite(x) for x in out.to_array())
+
+
+# ---------------------------------------------------------------- no silent garbage, no lost output
+
+
+class NaNAfterOne(Profile):
+    """A user profile that goes bad at t = 1 s."""
+
+    def value(self, t):
+        return math.nan if t >= 1.0 else 40.0
+
+    def rate(self, t):
+        return 0.0
+
+    def bounds(self):
+        return (40.0, 40.0)
+
+
+def test_nan_injection_names_time_and_quantity():
+    drive = ThrustDrive(front_left=NaNAfterOne(), front_right=40.0, rear_left=40.0, rear_right=40.0)
+    with pytest.raises(SimulationError, match=r"non-finite input thrust front-left at t = 1\.\d* s"):
+        simulate(preset("paper-fig5"), FirmGround(), drive, PrescribedSteer(alpha=0.2), 3.0, x0={"v1x": 1.0})
+
+
+def test_interrupted_write_keeps_the_previous_file(tmp_path):
+    target = tmp_path / "run.csv"
+    target.write_text("previous\n")
+
+    def half_then_fail(fh):
+        fh.write(b"half a new fi")
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        atomic_write(target, half_then_fail)
+    assert target.read_text() == "previous\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]  # no temporary left behind
+
+
+def test_killed_process_keeps_the_previous_file(tmp_path):
+    """A process killed (SIGKILL) in the middle of a write: the destination is untouched."""
+    target = tmp_path / "run.csv"
+    target.write_text("previous\n")
+    code = ("import os, sys\nfrom atvsim.io import atomic_write\n"
+            "def w(fh):\n    fh.write(b'partial'); fh.flush(); os.kill(os.getpid(), 9)\n"
+            f"atomic_write({str(target)!r}, w)\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True)
+    assert r.returncode != 0
+    assert target.read_text() == "previous\n"
+
+
+def test_existing_outputs_need_force(tmp_path, capsys):
+    out = tmp_path / "o.csv"
+    out.write_text("keep")
+    scen = Path(__file__).resolve().parents[1] / "examples" / "straight-constant-thrust.toml"
+    assert main(["simulate", str(scen), "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err and out.read_text() == "keep"
+    assert main(["simulate", str(scen), "--out", str(out), "--force"]) == 0
+    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert out.read_text() != "keep" and not np.isnan(table).any()  # inf radii when straight, never NaN
+    assert os.path.getsize(out) > 100
