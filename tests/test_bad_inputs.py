@@ -214,3 +214,14 @@ def test_existing_outputs_need_force(tmp_path, capsys):
     table = np.loadtxt(out, delimiter=",", skiprows=1)
     assert out.read_text() != "keep" and not np.isnan(table).any()  # inf radii when straight, never NaN
     assert os.path.getsize(out) > 100
+
+
+def test_failure_point_reports_time_and_step():
+    """The helper that locates a solve_ivp failure returns where the solver stopped and its last step."""
+    from atvsim.simulate import Model, _failure_point
+
+    m = Model(preset("paper-fig5"), FirmGround(), ThrustDrive.equal(100.0), PrescribedSteer(alpha=0.2))
+    x0 = m.default_initial_state()
+    x0[4] = 1.0
+    t, step = _failure_point(m, "RK45", 0.0, 0.5, x0, 1e-6, 1e-8, math.inf, [])
+    assert t == pytest.approx(0.5) and 0 < step <= 0.5

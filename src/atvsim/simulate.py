@@ -348,6 +348,7 @@ def simulate(
         n_keep = t_eval.size
         if n_keep == 0 or t_eval[-1] < tb:
             t_eval = np.append(t_eval, tb)
+        x_seg = x.copy()
         try:
             sol = solve_ivp(model, (ta, tb), x, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
                             max_step=max_step, events=ivp_events or None)
@@ -374,9 +375,9 @@ def simulate(
             message = next(r.message for r in records if r.terminal and r.time == t_stop)
             break
         success, status = False, "failed"
-        t_fail = float(sol.t[-1]) if sol.t.size else ta
-        message = (f"solver {method!r} failed after t = {t_fail:.6g} s (the last output) in [{ta:g}, {tb:g}] s: "
-                   f"{sol.message} (the compiled methods report the step size)")
+        t_fail, step = _failure_point(model, method, ta, tb, x_seg, rtol, atol, max_step, ivp_events)
+        message = (f"solver {method!r} failed at t = {t_fail:.6g} s (step {step:.3g} s) in [{ta:g}, {tb:g}] s: "
+                   f"{sol.message}")
         if raise_on_failure:
             raise SimulationError(message)
         times.append(sol.t[:n_keep])  # what was computed before the failure
@@ -392,6 +393,20 @@ def simulate(
     data = outputs(model, t_all[uniq], y_all[:, uniq])
     return SimulationResult(data=data, success=success, status=status, message=message, events=records,
                             vehicle=vehicle, terrain=terrain, drive=drive, steer=steer, nfev=model.nfev)
+
+
+def _failure_point(model: Model, method: str, ta: float, tb: float, x: np.ndarray, rtol: float, atol: float,
+                   max_step: float, ivp_events: list[Any]) -> tuple[float, float]:
+    """Re-run a failed segment with dense output to find where the solver stopped and its last step."""
+    try:
+        sol = solve_ivp(model, (ta, tb), x, method=method, rtol=rtol, atol=atol, max_step=max_step,
+                        events=ivp_events or None, dense_output=True)
+        ts = sol.sol.ts if sol.sol is not None else sol.t
+    except Exception:  # noqa: BLE001 - the first failure is what is reported
+        return ta, float("nan")
+    if len(ts) < 2:
+        return float(ts[-1]) if len(ts) else ta, float("nan")
+    return float(ts[-1]), float(ts[-1] - ts[-2])
 
 
 def _simulate_compiled(model: Model, x: np.ndarray, t_end: float, t_out: np.ndarray, method: str, rtol: float,
