@@ -45,4 +45,5 @@ nav:
       - Dynamics and simulation: api/simulation.md
       - Steady turning: api/steady.md
       - Batches and sweeps: api/sweeps.md
+      - The seed paper: api/paper.md
       - Compiled core: api/core.md

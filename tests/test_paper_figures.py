@@ -64,7 +64,7 @@ def test_fig7_radius_decreases_with_alpha():
 def test_reproduce_writes_everything(tmp_path):
     files = reproduce(tmp_path / "out")
     names = sorted(p.name for p in files)
-    expected = [f"{n}.{e}" for n in ("fig5", "fig6", "fig7", "steady", "skid") for e in ("csv", "png")]
+    expected = [f"{n}.{e}" for n in ("fig5", "fig6", "fig7", "steady", "skid", "formulations") for e in ("csv", "png")]
     assert names == sorted(expected + ["REPORT.md"])
     for p in files:
         assert p.stat().st_size > 0

@@ -200,6 +200,7 @@ def simulate_batch(
     max_memory: float = 512e6,
     threads: int | None = None,
     invalid: str = "raise",
+    formulation: str = "consistent",
 ) -> BatchResult:
     """Simulate many variants of one model in parallel (compiled methods only).
 
@@ -227,6 +228,8 @@ def simulate_batch(
         that says how much it would take.
     threads : int, optional
         Threads for the parallel loop (default: numba's, all cores).
+    formulation : str, optional
+        ``"consistent"`` (default) or ``"paper"``.
     invalid : str, optional
         A run whose parameters fail validation: ``"raise"`` (default: a
         :class:`ConfigError` naming the run) or ``"record"`` (the run is not
@@ -284,9 +287,9 @@ def simulate_batch(
                 raise ConfigError(f"run {r}: compiled batches need a built-in terrain (FirmGround, SoftGround)")
             if ter.regularisation_speed <= 0:
                 raise ConfigError(f"run {r}: terrain.regularisation_speed = 0: time simulation needs a value > 0")
-            model = Model(veh, ter, drv, st, gravity=gravity)
+            model = Model(veh, ter, drv, st, gravity=gravity, formulation=formulation)
             x_init = _initial_state(model, {**(x0 or {}), **x0r} or None)
-            cache[key] = (model_array(veh, ter, gravity=gravity),
+            cache[key] = (model.p,
                           cp.control_array(veh, ter, drv, st, events, gravity), x_init,
                           cp.breakpoints_array(drv, st))
         p_arr, c_arr, x_arr, b_arr = cache[key]
@@ -297,7 +300,7 @@ def simulate_batch(
         B_rows.append(b_arr)
     if bad:  # invalid runs: integrate a valid stand-in for zero time, then mark them
         if good_example is None:
-            good_example = (model_array(vehicle, terrain, gravity=gravity),
+            good_example = (model_array(vehicle, terrain, gravity=gravity, formulation=formulation),
                             cp.control_array(vehicle, terrain, drive, steer, events, gravity),
                             _initial_state(Model(vehicle, terrain, drive, steer, gravity=gravity), x0 or None),
                             cp.breakpoints_array(drive, steer))

@@ -136,6 +136,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     overrides = {}
     if args.method:
         overrides["method"] = args.method
+    if args.formulation:
+        overrides["formulation"] = args.formulation
     with _progress(sc.t_end) as bar:
         res = sc.run(progress=bar, **overrides)
     res.save(out, force=args.force)
@@ -200,7 +202,7 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     rule = parse_rule(args.rule)
     if args.plot:
         check_writable(args.plot, force=args.force)
-    table = steady_sweep(veh, terrain, _alpha_grid(args.alpha), speeds, rule=rule)
+    table = steady_sweep(veh, terrain, _alpha_grid(args.alpha), speeds, rule=rule, formulation=args.formulation)
     if args.format == "json":
         sys.stdout.write(table.to_json(orient="records", indent=1) + "\n")
     else:
@@ -239,6 +241,30 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     print(report.describe(), file=sys.stderr)
     print(f"results: {args.out}/parts (Parquet dataset; atvsim.sweep.load_sweep({str(args.out)!r}))",
           file=sys.stderr)
+    return 0
+
+
+def _cmd_paper_audit(args: argparse.Namespace) -> int:
+    from .io import write_text_atomic
+    from .paper.appendix import audit, audit_markdown
+    from .terrain import load_terrain
+
+    veh = _vehicle(args.vehicle)
+    if args.samples < 1 or args.samples > 100_000:
+        raise ConfigError(f"--samples {args.samples}: expected an integer from 1 to 100000")
+    terrain = load_terrain(args.terrain)
+    if terrain.kind != "soft":
+        raise ConfigError(f"--terrain {args.terrain!r}: the appendix is the soft-ground form; give a soft terrain")
+    table = audit(veh, terrain, n=args.samples, seed=args.seed)
+    text = audit_markdown(table) if args.format == "markdown" else table.to_csv(index=False, float_format="%.6g")
+    if args.out:
+        write_text_atomic(args.out, text, force=args.force)
+        print(f"wrote {args.out}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+    n_bad = int((table.verdict == "differs").sum())
+    print(f"appendix audit: {len(table) - n_bad} of {len(table)} entries agree with (26)-(33) as printed at "
+          f"{args.samples} random states; {n_bad} differ", file=sys.stderr)
     return 0
 
 
@@ -291,7 +317,7 @@ def _parser() -> argparse.ArgumentParser:
     pa.set_defaults(func=_cmd_path)
 
     r = sub.add_parser("reproduce", help="reproduce the paper's figures (PNG, CSV, REPORT.md)")
-    r.add_argument("figure", nargs="?", default="all", choices=("fig5", "fig6", "fig7", "steady", "skid", "all"))
+    r.add_argument("figure", nargs="?", default="all", choices=("fig5", "fig6", "fig7", "steady", "skid", "formulations", "all"))
     r.add_argument("--out", required=True, help="output folder")
     r.add_argument("--vehicle", help="preset name or TOML file (default paper-fig5)")
     r.add_argument("--force", action="store_true", help="overwrite existing outputs")
@@ -306,6 +332,8 @@ def _parser() -> argparse.ArgumentParser:
     sm.add_argument("--method", choices=("LSODA", "Radau", "BDF", "RK45", "DOP853", "RK23", "ros4", "ros23", "dopri5",
                                            "rk4"),
                     help="override the scenario's method (solve_ivp, or compiled: ros4, ros23, dopri5, rk4)")
+    sm.add_argument("--formulation", choices=("consistent", "paper"),
+                    help="override the scenario's formulation (paper: (26)-(33) as printed; see docs/theory.md)")
     sm.add_argument("--force", action="store_true", help="overwrite existing outputs")
     sm.set_defaults(func=_cmd_simulate)
 
@@ -319,6 +347,8 @@ def _parser() -> argparse.ArgumentParser:
     st.add_argument("--alpha", required=True, help="START:STOP:N in rad, or one angle")
     st.add_argument("--speed", default="1.0", help="front forward speed(s), m/s: V or V1,V2,... (default 1)")
     st.add_argument("--rule", default="equal", help="thrust rule: equal, or front_share=F[,differential=D]")
+    st.add_argument("--formulation", choices=("consistent", "paper"), default="consistent",
+                    help="consistent Newton-Euler (default) or the paper's (26)-(33) as printed")
     st.add_argument("--format", choices=("csv", "json"), default="csv")
     st.add_argument("--plot", help="PNG file: radii with slip vs kinematic, and steer moment")
     st.add_argument("--force", action="store_true", help="overwrite an existing plot")
@@ -336,6 +366,21 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--force", action="store_true", help="discard a different sweep found in --out")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
     sw.set_defaults(func=_cmd_sweep)
+
+    pp = sub.add_parser("paper", help="the seed paper: audit of its appendix")
+    psub = pp.add_subparsers(dest="paper_command", required=True, parser_class=_Parser)
+    au = psub.add_parser("audit", help="compare the appendix's a11..a44, b11..b45, T1..T4 with (26)-(33) as printed",
+                         description="Evaluates the appendix's closed form exactly as printed and the matrices "
+                         "assembled from (26)-(33) at random states, and prints per coefficient whether they "
+                         "agree, by how much they differ, and the likely reason.")
+    au.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
+    au.add_argument("--terrain", default="paper-soft", help="a soft terrain (default paper-soft)")
+    au.add_argument("--samples", type=int, default=200, help="random states (default 200)")
+    au.add_argument("--seed", type=int, default=0)
+    au.add_argument("--format", choices=("markdown", "csv"), default="markdown")
+    au.add_argument("--out", help="write to this file instead of standard output")
+    au.add_argument("--force", action="store_true", help="overwrite --out")
+    au.set_defaults(func=_cmd_paper_audit)
 
     ps = sub.add_parser("presets", help="list the shipped vehicle and terrain presets")
     ps.add_argument("--show", metavar="NAME", help="print one preset as TOML")

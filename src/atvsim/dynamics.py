@@ -39,16 +39,40 @@ __all__ = [
 
 #: Standard gravity, m/s^2 (ISO 80000-3).
 STANDARD_GRAVITY = 9.80665
-#: Formulations available (``"paper"`` arrives with the appendix audit).
-FORMULATIONS = ("consistent",)
+#: Formulations: ``"consistent"`` (Newton-Euler, the default) and ``"paper"`` ((26)-(33) as printed:
+#: explicit centrifugal force, moments about the instantaneous steering centre; see docs/theory.md).
+FORMULATIONS = ("consistent", "paper")
+#: The separate departures of the paper formulation (all on for ``"paper"``, all off for ``"consistent"``).
+PAPER_OPTIONS = ("centrifugal", "icr_moments", "centrifugal_loads")
 
 
 def model_array(
-    vehicle: Vehicle, terrain: Terrain, *, gravity: float = STANDARD_GRAVITY, formulation: str = "consistent"
+    vehicle: Vehicle, terrain: Terrain, *, gravity: float = STANDARD_GRAVITY, formulation: str = "consistent",
+    paper_options: Mapping[str, bool] | None = None,
 ) -> np.ndarray:
-    """Pack vehicle, terrain and model options into the core's flat parameter array."""
-    if formulation not in FORMULATIONS:
+    """Pack vehicle, terrain and model options into the core's flat parameter array.
+
+    Parameters
+    ----------
+    vehicle, terrain
+    gravity : float, optional
+        m/s^2.
+    formulation : str, optional
+        ``"consistent"`` or ``"paper"``.
+    paper_options : mapping of str to bool, optional
+        With ``formulation="paper"``: switch off single departures
+        (:data:`PAPER_OPTIONS`) to study their effect one by one.
+    """
+    if not isinstance(formulation, str) or formulation not in FORMULATIONS:
         raise ConfigError(f"formulation = {formulation!r}: expected one of {', '.join(FORMULATIONS)}")
+    opts = {k: formulation == "paper" for k in PAPER_OPTIONS}
+    if paper_options:
+        if formulation != "paper":
+            raise ConfigError("paper_options: only with formulation = 'paper'")
+        for k, val in paper_options.items():
+            if k not in PAPER_OPTIONS:
+                raise ConfigError(f"paper_options: unknown {k!r}; allowed are {', '.join(PAPER_OPTIONS)}")
+            opts[k] = bool(val)
     p = np.zeros(P.MODEL_SIZE)
     p[: P.VEHICLE_SIZE] = vehicle.to_array()
     p[P.G] = v.real("gravity", gravity, gt=0, le=100.0, unit="m/s^2")
@@ -58,6 +82,9 @@ def model_array(
         p[P.C_LAT], p[P.C_LON] = terrain.coefficients
     p[P.EPS] = terrain.regularisation_speed
     p[P.FORMULATION] = FORMULATIONS.index(formulation)
+    p[P.PAPER_CENTRIFUGAL] = float(opts["centrifugal"])
+    p[P.PAPER_ICR_MOMENTS] = float(opts["icr_moments"])
+    p[P.PAPER_CENTRIFUGAL_LOADS] = float(opts["centrifugal_loads"])
     return p
 
 

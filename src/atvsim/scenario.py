@@ -9,6 +9,7 @@ Layout (every key is checked; unknown keys are rejected with their name)::
     method = "LSODA"                # solve_ivp method, or compiled: "ros4", "ros23", "dopri5", "rk4"
     rtol = 1e-6
     atol = 1e-8
+    formulation = "consistent"      # or "paper": the paper's (26)-(33) as printed
 
     [drive]                         # kind = "speed-hold" | "thrust"
     kind = "speed-hold"
@@ -58,7 +59,7 @@ from .vehicle import Vehicle, load_vehicle, vehicle_from_dict
 __all__ = ["Scenario", "load_scenario", "scenario_from_dict"]
 
 _TOP = {"vehicle", "terrain", "t_end", "dt", "method", "rtol", "atol", "drive", "steer", "initial", "events",
-        "output", "name", "description"}
+        "output", "name", "description", "formulation"}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -96,11 +97,12 @@ class Scenario:
     plot: Path | None = None
     name: str = ""
     description: str = ""
+    formulation: str = "consistent"
 
     def run(self, **overrides: Any) -> SimulationResult:
         """Simulate; keyword arguments override those of :func:`atvsim.simulate`."""
         kwargs: dict[str, Any] = dict(x0=self.initial or None, dt=self.dt, method=self.method, rtol=self.rtol,
-                                      atol=self.atol, events=self.events)
+                                      atol=self.atol, events=self.events, formulation=self.formulation)
         kwargs.update(overrides)
         try:
             return simulate(self.vehicle, self.terrain, self.drive, self.steer, self.t_end, **kwargs)
@@ -182,6 +184,11 @@ def scenario_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] = "
         raise ConfigError(f"{where}: method = {method!r}: expected one of "
                           f"{', '.join((*METHODS, *COMPILED_METHODS))}")
     rtol = v.real(f"{where}: rtol", data.get("rtol", 1e-6), gt=0, lt=1)
+    from .dynamics import FORMULATIONS
+
+    formulation = data.get("formulation", "consistent")
+    if not isinstance(formulation, str) or formulation not in FORMULATIONS:
+        raise ConfigError(f"{where}: formulation = {formulation!r}: expected one of {', '.join(FORMULATIONS)}")
     atol = v.real(f"{where}: atol", data.get("atol", 1e-8), gt=0)
     initial = data.get("initial", {})
     v.check_keys(f"{where}: [initial]", initial, set(S.STATE_NAMES))
@@ -192,7 +199,7 @@ def scenario_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] = "
     csv = Path(v.text(f"{where}: output.csv", out["csv"])) if "csv" in out else None
     plot = Path(v.text(f"{where}: output.plot", out["plot"])) if "plot" in out else None
     return Scenario(vehicle=veh, terrain=ter, drive=drive, steer=steer, t_end=t_end, dt=dt, method=method,
-                    rtol=rtol, atol=atol, initial=init, events=events, csv=csv, plot=plot,
+                    rtol=rtol, atol=atol, initial=init, events=events, csv=csv, plot=plot, formulation=formulation,
                     name=v.text(f"{where}: name", data.get("name", "")),
                     description=v.text(f"{where}: description", data.get("description", "")))
 

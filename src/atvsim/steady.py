@@ -117,13 +117,14 @@ def parse_rule(text: str) -> ThrustSplit:
 
 
 class _Problem:
-    def __init__(self, vehicle: Vehicle, terrain: Terrain, gravity: float) -> None:
+    def __init__(self, vehicle: Vehicle, terrain: Terrain, gravity: float, formulation: str = "consistent") -> None:
         if terrain.core_kind is None:
             raise ConfigError("steady_turn: needs a built-in terrain (FirmGround or SoftGround)")
         if terrain.regularisation_speed <= 0:
             raise ConfigError("terrain.regularisation_speed = 0: the steady solver needs a value > 0 m/s")
         self.vehicle, self.terrain, self.gravity = vehicle, terrain, gravity
-        self.p = model_array(vehicle, terrain, gravity=gravity)
+        self.p = model_array(vehicle, terrain, gravity=gravity, formulation=formulation)
+        self.formulation = formulation
         self.mass = vehicle.m1 + vehicle.m2
 
     def solve(self, x: np.ndarray, thrusts: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
@@ -219,6 +220,7 @@ def steady_turn(
     gravity: float = STANDARD_GRAVITY,
     tol: float = 1e-10,
     max_iter: int = 60,
+    formulation: str = "consistent",
 ) -> SteadyState:
     """Solve one steady turn at articulation angle ``alpha`` (rad) and front forward speed ``speed`` (m/s).
 
@@ -235,6 +237,8 @@ def steady_turn(
         Starting point (continuation); default: the no-slip kinematic turn.
     tol : float, optional
         Residual tolerance on the accelerations, m/s^2 and rad/s^2.
+    formulation : str, optional
+        ``"consistent"`` (default) or ``"paper"`` (:data:`atvsim.dynamics.FORMULATIONS`).
 
     Returns
     -------
@@ -243,7 +247,7 @@ def steady_turn(
     alpha = float(check_alpha(vehicle, alpha))
     speed = v.real("speed", speed, gt=0, le=100, unit="m/s")
     rule = rule or ThrustSplit()
-    prob = _Problem(vehicle, terrain, gravity)
+    prob = _Problem(vehicle, terrain, gravity, formulation)
 
     def F(y: np.ndarray) -> np.ndarray:
         z, _ = prob.solve(_state(alpha, speed, y[0], y[1]), rule.split(y[2]))
@@ -265,11 +269,11 @@ def steady_turn(
             return st
         fallback = fallback if fallback is not None and fallback.reason != "diverged" else st
     # no valid solution from the seeds: relax to it with the time simulation, then polish
-    y0 = _relax(vehicle, terrain, alpha, speed, rule, gravity)
+    y0 = _relax(vehicle, terrain, alpha, speed, rule, gravity, formulation)
     if y0 is None:
         st = fallback if fallback is not None else _attempt(prob, F, alpha, speed, rule, seeds[-1], scale, tol, 0)
         return dataclasses.replace(st, converged=False, reason="lift-off") if st.reason == "diverged" and \
-            _relax_lifted(vehicle, terrain, alpha, speed, rule, gravity) else st
+            _relax_lifted(vehicle, terrain, alpha, speed, rule, gravity, formulation) else st
     st = _attempt(prob, F, alpha, speed, rule, y0, scale, tol, max_iter)
     return st if st.converged or fallback is None else (st if st.reason != "diverged" else fallback)
 
@@ -284,7 +288,7 @@ def _attempt(prob: _Problem, F: Any, alpha: float, speed: float, rule: ThrustSpl
 
 
 def _relax_run(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
-               gravity: float) -> Any:
+               gravity: float, formulation: str = "consistent") -> Any:
     from .drivers import PrescribedSteer, SpeedHold
     from .simulate import LiftOff, simulate
 
@@ -292,7 +296,7 @@ def _relax_run(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, r
           "w1": float(no_slip_yaw_rate(speed, alpha, 0.0, vehicle.L1H, vehicle.L2H))}
     return simulate(vehicle, terrain, SpeedHold(speed=speed, split=rule), PrescribedSteer(alpha=alpha),
                     RELAX_TIME, x0=x0, dt=RELAX_TIME / 10, method="LSODA", rtol=1e-8, atol=1e-10,
-                    events=(LiftOff(),), gravity=gravity, raise_on_failure=False)
+                    events=(LiftOff(),), gravity=gravity, raise_on_failure=False, formulation=formulation)
 
 
 #: Simulated time (s) of the pseudo-transient relaxation used when Newton's method fails.
@@ -300,10 +304,10 @@ RELAX_TIME = 40.0
 
 
 def _relax(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
-           gravity: float) -> np.ndarray | None:
+           gravity: float, formulation: str = "consistent") -> np.ndarray | None:
     """Pseudo-transient continuation: run the dynamics at constant alpha under a PI speed
     hold and return its final (v1y, w, T), or None if it lifts off or fails."""
-    res = _relax_run(vehicle, terrain, alpha, speed, rule, gravity)
+    res = _relax_run(vehicle, terrain, alpha, speed, rule, gravity, formulation)
     if res.status != "completed":
         return None
     T = res["F1L_N"][-1] + res["F1R_N"][-1] + res["F2L_N"][-1] + res["F2R_N"][-1]
@@ -311,8 +315,8 @@ def _relax(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule:
 
 
 def _relax_lifted(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
-                  gravity: float) -> bool:
-    res = _relax_run(vehicle, terrain, alpha, speed, rule, gravity)
+                  gravity: float, formulation: str = "consistent") -> bool:
+    res = _relax_run(vehicle, terrain, alpha, speed, rule, gravity, formulation)
     return any(e.name == "lift-off" for e in res.events)
 
 
@@ -324,6 +328,7 @@ def steady_sweep(
     *,
     rule: ThrustSplit | None = None,
     gravity: float = STANDARD_GRAVITY,
+    formulation: str = "consistent",
 ) -> pd.DataFrame:
     """Steady turns over a grid of angles and speeds, by continuation, as a table.
 
@@ -352,9 +357,11 @@ def steady_sweep(
         for idx in order:
             sign = 1.0 if a[idx] >= 0 else -1.0
             g = last_good.get(sign, prev if prev is not None and np.sign(prev.alpha) in (0.0, sign) else None)
-            st = steady_turn(vehicle, terrain, float(a[idx]), float(s), rule=rule, guess=g, gravity=gravity)
+            st = steady_turn(vehicle, terrain, float(a[idx]), float(s), rule=rule, guess=g, gravity=gravity,
+                             formulation=formulation)
             if not st.converged and st.reason == "diverged" and g is not None:
-                st = steady_turn(vehicle, terrain, float(a[idx]), float(s), rule=rule, gravity=gravity)
+                st = steady_turn(vehicle, terrain, float(a[idx]), float(s), rule=rule, gravity=gravity,
+                                 formulation=formulation)
             results[int(idx)] = st
             if st.reason in ("", "lift-off", "thrust sign"):
                 last_good[sign] = st

@@ -7,6 +7,7 @@ A sweep file (TOML)::
     kind = "grid"                       # "grid" or "monte-carlo"
     chunk_size = 200                    # runs per chunk (a chunk is one Dask task)
     method = "ros4"                     # compiled method; rtol, atol, h as in atvsim.simulate
+    formulation = "consistent"          # or "paper"
     runs = 10000                        # monte-carlo only
     seed = 1                            # monte-carlo only
     [parameters]                        # parameter paths as in atvsim.batch
@@ -89,6 +90,7 @@ class SweepSpec:
     rtol: float = 1e-6
     atol: float = 1e-8
     h: float = 0.0
+    formulation: str = "consistent"
     source: str = ""
 
     @property
@@ -156,8 +158,13 @@ def sweep_spec_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] =
     else:
         raise ConfigError(f"{where}: scenario = {sc_val!r}: expected a scenario file name or a [scenario] table")
     sw = data["sweep"]
-    v.check_keys(f"{where}: [sweep]", sw, {"kind", "chunk_size", "method", "rtol", "atol", "h", "runs", "seed"},
-                 {"kind"})
+    v.check_keys(f"{where}: [sweep]", sw, {"kind", "chunk_size", "method", "rtol", "atol", "h", "runs", "seed",
+                                           "formulation"}, {"kind"})
+    formulation = sw.get("formulation", "consistent")
+    from .dynamics import FORMULATIONS
+
+    if not isinstance(formulation, str) or formulation not in FORMULATIONS:
+        raise ConfigError(f"{where}: [sweep] formulation = {formulation!r}: expected one of {', '.join(FORMULATIONS)}")
     kind = sw["kind"]
     if not isinstance(kind, str) or kind not in ("grid", "monte-carlo"):
         raise ConfigError(f"{where}: [sweep] kind = {kind!r}: expected \"grid\" or \"monte-carlo\"")
@@ -189,7 +196,7 @@ def sweep_spec_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] =
     # every value of every parameter (Monte Carlo samples that fall outside a parameter's range
     # become runs with status "invalid")
     spec = SweepSpec(scenario=scenario, kind=kind, parameters=params, runs=runs, chunk_size=chunk, seed=seed,
-                     method=method, rtol=rtol, atol=atol, h=h)
+                     method=method, rtol=rtol, atol=atol, h=h, formulation=formulation)
     first = chunk_parameters(spec, 0, limit=1)
     from .batch import apply_parameters
 
@@ -200,9 +207,10 @@ def sweep_spec_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] =
             for val in vals:
                 apply_parameters(*base, {key: val}, where=f"{where}: [parameters]")
     source = json.dumps({"scenario": sc_source, "kind": kind, "parameters": params, "runs": runs, "chunk": chunk,
-                         "seed": seed, "method": method, "rtol": rtol, "atol": atol, "h": h}, sort_keys=True)
+                         "seed": seed, "method": method, "rtol": rtol, "atol": atol, "h": h,
+                         "formulation": formulation}, sort_keys=True)
     return SweepSpec(scenario=scenario, kind=kind, parameters=params, runs=runs, chunk_size=chunk, seed=seed,
-                     method=method, rtol=rtol, atol=atol, h=h, source=source)
+                     method=method, rtol=rtol, atol=atol, h=h, formulation=formulation, source=source)
 
 
 def load_sweep_spec(path: str | os.PathLike[str]) -> SweepSpec:
@@ -259,7 +267,7 @@ def run_chunk(spec: SweepSpec, k: int, threads: int | None = 1) -> pd.DataFrame:
     sc = spec.scenario
     res = simulate_batch(sc.vehicle, sc.terrain, sc.drive, sc.steer, sc.t_end, vary=cols, x0=sc.initial or None,
                          method=spec.method, rtol=spec.rtol, atol=spec.atol, h=spec.h, events=sc.events,
-                         threads=threads, invalid="record")
+                         threads=threads, invalid="record", formulation=spec.formulation)
     df = res.summary
     df["run"] = df["run"] + k * spec.chunk_size
     df.insert(0, "chunk", k)

@@ -1,6 +1,9 @@
 """numba decorators, with a switch to run the core as plain Python.
 
 Set ``ATVSIM_DISABLE_JIT=1`` to run everything uncompiled (debugging, coverage).
+Compiled functions are cached on disk (``cache=True``) under
+``$NUMBA_CACHE_DIR`` or ``~/.cache/atvsim``, in a folder named after a hash of
+the core's sources.
 ``inline`` marks helpers that are plain Python functions when called from
 Python (broadcasting over numpy arrays) and compiled inline when called from
 compiled code (numba's ``register_jitable``).
@@ -30,8 +33,29 @@ if DISABLED:  # pragma: no cover - exercised by setting the variable
     prange = range
 
 else:
+    import hashlib
+    from pathlib import Path
+
     import numba
     from numba.extending import register_jitable
+
+    def _cache_dir() -> str:
+        """A numba cache folder keyed by a hash of every core source file.
+
+        numba invalidates a cached function only when its own file changes, not
+        when a function it inlines from another file does; keying the folder on
+        all of ``atvsim/core`` makes a stale compiled integrator impossible.
+        """
+        src = Path(__file__).resolve().parent
+        digest = hashlib.sha256()
+        for f in sorted(src.glob("*.py")):
+            digest.update(f.name.encode())
+            digest.update(f.read_bytes())
+        base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+            os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "atvsim")
+        return os.path.join(base, f"numba-{numba.__version__}-{digest.hexdigest()[:16]}")
+
+    numba.config.CACHE_DIR = _cache_dir()
 
     def jit(func: F) -> F:
         """Compile ``func`` in nopython mode with an on-disk cache; ``.py_func`` is the original."""

@@ -87,11 +87,56 @@ def load_moments_cs(p, v1x, v1y, w1, ca, sa, dalpha, dv1x, dv1y, dw1, ddalpha, f
     a2y = ahx * sa + ahy * ca - (dw1 - ddalpha) * L2H
     f2x = -(ca * fx - sa * fy)
     f2y = -(sa * fx + ca * fy)
-    mx1 = h1 * (-m1 * a1y) + hH * fy
-    my1 = h1 * (-m1 * a1x) + hH * fx
-    mx2 = h2 * (-m2 * a2y) + hH * f2y
-    my2 = h2 * (-m2 * a2x) + hH * f2x
+    # the force at the CG height: the inertial force -m a (consistent), or the paper's centrifugal force
+    if p[P.PAPER_CENTRIFUGAL_LOADS] > 0.5:
+        q1x, q1y, q2x, q2y = centrifugal(p, v1x, v1y, w1, ca, sa, dalpha, dv1x, dv1y, a2x, a2y)
+    else:
+        q1x, q1y, q2x, q2y = -m1 * a1x, -m1 * a1y, -m2 * a2x, -m2 * a2y
+    mx1 = h1 * q1y + hH * fy
+    my1 = h1 * q1x + hH * fx
+    mx2 = h2 * q2y + hH * f2y
+    my2 = h2 * q2x + hH * f2x
     return mx1, my1, mx2, my2, a1x, a1y, a2x, a2y
+
+
+@inline
+def centrifugal(p, v1x, v1y, w1, ca, sa, dalpha, dv1x, dv1y, a2x, a2y):
+    """The paper's centrifugal forces (32), F_ic = m_i v_i^2 / R_i, in each unit's frame, N.
+
+    With R_i = v_i / (d phi_i / dt) from (11) and ``d phi/dt = w + d beta/dt``,
+    ``d beta/dt = (dv_y v_x - v_y dv_x) / v^2`` (7): the force points away from
+    the turning centre, ``F_c = m (d phi/dt) (v_y, -v_x)``. It is affine in the
+    accelerations, so the equations stay linear in the unknowns. (It equals
+    minus m times the normal part of the acceleration: adding it to m a = F
+    counts the centripetal term twice, MODEL.md section 5.)
+
+    Returns
+    -------
+    c1x, c1y, c2x, c2y : float
+    """
+    m1, _, L1H, _, _, _ = unit_block(p, 0)
+    m2, _, L2H, _, _, _ = unit_block(p, 1)
+    s1 = v1x * v1x + v1y * v1y
+    phi1 = w1 + ((dv1y * v1x - v1y * dv1x) / s1 if s1 > 0.0 else 0.0)
+    vhy = v1y - w1 * L1H
+    w2 = w1 - dalpha
+    v2x = v1x * ca - vhy * sa
+    v2y = v1x * sa + vhy * ca - w2 * L2H
+    dv2x = a2x + w2 * v2y
+    dv2y = a2y - w2 * v2x
+    s2 = v2x * v2x + v2y * v2y
+    phi2 = w2 + ((dv2y * v2x - v2y * dv2x) / s2 if s2 > 0.0 else 0.0)
+    return m1 * phi1 * v1y, -m1 * phi1 * v1x, m2 * phi2 * v2y, -m2 * phi2 * v2x
+
+
+@inline
+def icr_offset(vy, w, L):
+    """The paper's moment point: the ICR offset D = -v_y / w (9), kept within the contact [-L/2, L/2]
+    (the paper splits the contact at D, (19), (25)); 0 when not yawing."""
+    if w == 0.0:
+        return 0.0
+    d = -vy / w
+    return min(max(d, -0.5 * L), 0.5 * L)
 
 
 @inline
@@ -131,12 +176,22 @@ def residual_cs(p, x, u, z, mode, basis, ca, sa, out):
     g2x = basis[9] + mx2 * basis[12] + my2 * basis[15]
     g2y = basis[10] + mx2 * basis[13] + my2 * basis[16]
     g2z = basis[11] + mx2 * basis[14] + my2 * basis[17]
-    out[0] = m1 * a1x - (g1x + u[S.T1L] + u[S.T1R] + fx)
-    out[1] = m1 * a1y - (g1y + fy)
-    out[2] = I1 * dw1 - (g1z + hb * (u[S.T1R] - u[S.T1L]) - L1H * fy + msteer)
-    out[3] = m2 * a2x - (g2x + u[S.T2L] + u[S.T2R] + f2x)
-    out[4] = m2 * a2y - (g2y + f2y)
-    out[5] = I2 * (dw1 - ddalpha) - (g2z + hb * (u[S.T2R] - u[S.T2L]) + L2H * f2y - msteer)
+    c1x = c1y = c2x = c2y = 0.0
+    if p[P.PAPER_CENTRIFUGAL] > 0.5:  # (26), (27), (29), (30) as printed: F_ic added to m a = F
+        c1x, c1y, c2x, c2y = centrifugal(p, v1x, v1y, w1, ca, sa, dalpha, dv1x, dv1y, a2x, a2y)
+    d1 = d2 = 0.0
+    if p[P.PAPER_ICR_MOMENTS] > 0.5:  # (28), (31): moments about the ICR (D_i, 0), inertia I_iz
+        d1 = icr_offset(v1y, w1, p[P.L1])
+        w2 = w1 - dalpha
+        v2y = v1x * sa + (v1y - w1 * L1H) * ca - w2 * L2H
+        d2 = icr_offset(v2y, w2, p[P.L2])
+    out[0] = m1 * a1x - (g1x + u[S.T1L] + u[S.T1R] + fx + c1x)
+    out[1] = m1 * a1y - (g1y + fy + c1y)
+    out[2] = I1 * dw1 - (g1z - d1 * g1y + hb * (u[S.T1R] - u[S.T1L]) - (L1H + d1) * fy - d1 * c1y + msteer)
+    out[3] = m2 * a2x - (g2x + u[S.T2L] + u[S.T2R] + f2x + c2x)
+    out[4] = m2 * a2y - (g2y + f2y + c2y)
+    out[5] = I2 * (dw1 - ddalpha) - (g2z - d2 * g2y + hb * (u[S.T2R] - u[S.T2L]) + (L2H - d2) * f2y
+                                    - d2 * c2y - msteer)
 
 
 @inline

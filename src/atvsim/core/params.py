@@ -33,9 +33,13 @@ TERRAIN_KIND = 15  #: 0 = firm ground (loads under road wheels), 1 = soft ground
 C_LAT = 16  #: lateral (steer) resistance coefficient: mu on firm, eps_steer on soft ground
 C_LON = 17  #: longitudinal (motion) resistance coefficient: f_r on firm, eps_long on soft ground
 EPS = 18  #: regularisation speed of sign(): sign(s) -> clip(s / EPS, -1, 1), m/s (0 = hard sign)
-FORMULATION = 19  #: 0 = consistent Newton-Euler (the default)
+FORMULATION = 19  #: 0 = consistent Newton-Euler (the default), 1 = the paper's (26)-(33) as printed
+# the three departures of the paper's formulation from the consistent one (each 1.0 = on)
+PAPER_CENTRIFUGAL = 20  #: add the centrifugal force F_ic = m_i v_i^2 / R_i (32) in (26)-(31)
+PAPER_ICR_MOMENTS = 21  #: Euler equations (28), (31) about the instantaneous steering centre, not the CG
+PAPER_CENTRIFUGAL_LOADS = 22  #: load transfer (16), (21), (22) from F_ic at h_ic instead of -m_i a_i
 
-MODEL_SIZE = 20  #: length of the full flat model parameter array
+MODEL_SIZE = 23  #: length of the full flat model parameter array
 
 TERRAIN_FIRM = 0
 TERRAIN_SOFT = 1

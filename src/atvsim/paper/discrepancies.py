@@ -77,12 +77,33 @@ DISCREPANCIES: list[tuple[str, str, str]] = [
         "An explicit centrifugal force m v^2/R is added on top of m a, whose a already holds "
         "the centripetal acceleration; moments about the instantaneous steering centre.",
         "The consistent Newton-Euler formulation (moments about each CG, centripetal term "
-        "once) is the default; the printed form is kept as a named formulation.",
+        "once) is the default; the printed form is formulation='paper' (--formulation paper), "
+        "with F_ic = m (dphi/dt) (v_y, -v_x) from (11) (affine in the accelerations) and the ICR "
+        "offset kept inside the contact. The difference grows as v^2/R (figure 'formulations').",
     ),
     (
         "Appendix matrix (34)",
         "Row 4 of the matrix prints 'a41 a32 a43 a44'.",
         "a32 read as a42 (a typo); a42 is defined in the appendix.",
+    ),
+    (
+        "Appendix a32 (row 3)",
+        "a32 = m1 (sigma4 sin a - cos a) + m2 cos a.",
+        "Assembled from (30) with (33) it is m1 (cos a - sigma4 sin a) + m2 cos a: the m1 bracket has "
+        "the wrong sign; the appendix's own T3 (t2 term (cos a - sigma4 sin a) t2) has the right one "
+        "(atvsim paper audit).",
+    ),
+    (
+        "Appendix t6",
+        "t6 contains (F21d - F22d) B/2.",
+        "That rear thrust moment is already in (35) as b43 = B/2, b44 = -B/2; taken literally it is "
+        "counted twice. The audit's T4 leaves it out of t6 and then agrees.",
+    ),
+    (
+        "Eq. (24) vs (21)",
+        "(24): the roll term of F1jr has the plus sign for the inside track j = 1.",
+        "(21) gives the inside track the minus sign; the appendix follows (21) (t3 has + h1c eps_r F1cy), "
+        "and so does atvsim.",
     ),
 ]
 

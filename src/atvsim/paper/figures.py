@@ -170,12 +170,93 @@ def _plot_skid(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     return fig
 
 
+#: Speeds of the formulation comparison, m/s.
+FORMULATION_SPEEDS = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
+
+
+def formulations_data(vehicle: Vehicle) -> pd.DataFrame:
+    """The paper's formulation beside the consistent one (long format, column ``case``).
+
+    Steady turns at alpha = pi/4 and 0.5-3 m/s on soft ground (``case = "steady"``), and the
+    Fig. 7 manoeuvre (T_alpha = 10 s) at 1 and 2 m/s on soft ground (``case = "fig7"``).
+    """
+    from ..drivers import PrescribedSteer, SpeedHold
+    from ..profiles import Ramp
+    from ..simulate import simulate
+    from ..steady import steady_turn
+    from ..terrain import load_terrain
+
+    soft = load_terrain("soft")
+    rows = []
+    for form in ("consistent", "paper"):
+        for sp in FORMULATION_SPEEDS:
+            st = steady_turn(vehicle, soft, np.pi / 4, sp, formulation=form)
+            rows.append({"case": "steady", "formulation": form, "speed_m_s": sp, "t_s": np.nan,
+                         "R1_m": abs(st.R1), "M_Nm": st.steer_moment, "load_margin": st.min_load_margin,
+                         "joint_Fy_N": st.joint_force[1], "D1_m": st.D1, "converged": st.converged})
+    frames = [pd.DataFrame(rows)]
+    steer = PrescribedSteer(alpha=Ramp(start=np.pi / 12, stop=np.pi / 4, duration=10.0))
+    for form in ("consistent", "paper"):
+        for sp in (1.0, 2.0):
+            res = simulate(vehicle, soft, SpeedHold(speed=sp), steer, 50.0, dt=0.1, formulation=form,
+                           method="ros4", rtol=1e-7, atol=1e-9, events=(), x0={"v1x": sp})
+            d = res.to_pandas()
+            frames.append(pd.DataFrame({"case": "fig7", "formulation": form, "speed_m_s": sp, "t_s": d.t_s,
+                                        "R1_m": np.abs(d.R1_m), "M_Nm": d.M_Nm, "load_margin": d.load_margin,
+                                        "joint_Fy_N": d.joint_Fy_N, "D1_m": d.D1_m, "converged": True,
+                                        "x1_m": d.x1_m, "y1_m": d.y1_m}))
+    return pd.concat(frames, ignore_index=True)
+
+
+def _plot_formulations(df: pd.DataFrame, vehicle: Vehicle) -> Any:
+    fig, axes = new_figure(2, 3, figsize=(14, 8))
+    st = df[df.case == "steady"]
+    colours = {"consistent": "C0", "paper": "C3"}
+    for form, style in (("consistent", "o-"), ("paper", "s--")):
+        b = st[st.formulation == form]
+        ok = b[b.converged.astype(bool)]
+        bad = b[~b.converged.astype(bool)]
+        for ax, col in zip(axes[0], ("R1_m", "M_Nm", "load_margin")):
+            ax.plot(ok.speed_m_s, ok[col], style, ms=4, color=colours[form], label=form)
+            if len(bad):
+                ax.plot(bad.speed_m_s, bad[col], "x", ms=8, color=colours[form],
+                        label=f"{form}: no steady state (lift-off)")
+    axes[0, 0].set_ylabel("steady $R_1$ / m")
+    axes[0, 1].set_ylabel("steady steer moment M / (N m)")
+    axes[0, 2].set_ylabel("min. load / mean load")
+    for ax in axes[0]:
+        ax.set_xlabel("speed / (m/s)")
+        ax.set_title(r"steady turn, $\alpha = \pi/4$, soft ground", fontsize="small")
+    f7 = df[df.case == "fig7"]
+    for (form, sp), b in f7.groupby(["formulation", "speed_m_s"], sort=False):
+        style = dict(color=colours[form], ls="-" if sp == 1.0 else ":", lw=1.6 if form == "consistent" else 1.1)
+        lab = f"{form}, {sp:g} m/s"
+        axes[1, 0].plot(b.x1_m, b.y1_m, label=lab, **style)
+        axes[1, 1].plot(b.t_s, b.M_Nm, label=lab, **style)
+        axes[1, 2].plot(b.t_s, b.joint_Fy_N, label=lab, **style)
+    axes[1, 0].set_xlabel("$x_1$ / m")
+    axes[1, 0].set_ylabel("$y_1$ / m")
+    axes[1, 0].set_aspect("equal", adjustable="datalim")
+    axes[1, 1].set_ylabel("steer moment M / (N m)")
+    axes[1, 2].set_ylabel("joint force $F_y$ / N")
+    for ax in axes[1, 1:]:
+        ax.set_xlabel("t / s")
+    for ax in axes[1]:
+        ax.set_title("Fig. 7 ramp, T_alpha = 10 s, soft ground", fontsize="small")
+    for ax in axes.flat:
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize="x-small")
+    fig.suptitle("The paper's formulation (26)-(33) as printed vs the consistent Newton-Euler one", fontsize="medium")
+    return fig
+
+
 FIGURES: dict[str, tuple[Callable[[Vehicle], pd.DataFrame], Callable[[pd.DataFrame, Vehicle], Any]]] = {
     "fig5": (fig5_data, _plot5),
     "fig6": (fig6_data, _plot6),
     "fig7": (fig7_data, _plot7),
     "steady": (steady_data, _plot_steady),
     "skid": (skid_data, _plot_skid),
+    "formulations": (formulations_data, _plot_formulations),
 }
 
 
@@ -202,6 +283,16 @@ def _spot_values(vehicle: Vehicle) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _formulation_note(vehicle: Vehicle) -> str:
+    """How big the double-counted centripetal term is: m1 v^2 / R1 at alpha = pi/4 (no-slip R1)."""
+    r1 = float(kinematics_table(vehicle, [np.pi / 4], PAPER_SPEED).R1_m.iloc[0])
+    parts = ", ".join(f"{vehicle.m1 * sp**2 / r1:.0f} N at {sp:g} m/s" for sp in (0.5, 1.0, 2.0, 3.0))
+    return (f"The term the paper counts twice is the centripetal force m1 v^2 / R1; at alpha = pi/4 "
+            f"(R1 = {r1:.2f} m) it is {parts}: it grows as v^2 / R, against a lateral resistance of "
+            f"about eps_steer m1 g = {0.6 * vehicle.m1 * 9.80665:.0f} N on soft ground, so the two formulations "
+            "agree at walking pace and part above about 1 m/s.")
+
+
 def report_markdown(vehicle: Vehicle, written: Sequence[str]) -> str:
     """The text of REPORT.md for a reproduction with ``vehicle``."""
     sym = vehicle.symbols()
@@ -226,6 +317,10 @@ alpha from 0 to pi/4; 1 = front / inside, 2 = rear / outside (inside = left for 
 Beyond the paper: `steady` (radii with slip from the steady-turning solver, firm and soft
 ground at {PAPER_SPEED:g} m/s, beside Fig. 5's kinematic curves) and `skid` (power of skid
 steering with the joint locked, over that of articulated steering, at the same radius).
+`formulations`: the paper's equations (26)-(33) as printed (explicit centrifugal force (32) added
+to m a, moments about the instantaneous steering centre, loads from the centrifugal force) beside
+the consistent Newton-Euler ones, in steady turns at 0.5-3 m/s and in the Fig. 7 manoeuvre.
+{_formulation_note(vehicle)}
 Fig. 7: no-slip kinematic path, alpha ramps linearly from pi/12 to pi/4 in
 T_alpha = {', '.join(f'{t:g}' for t in FIG7_T_ALPHA)} s and then holds; {FIG7_T_END:g} s simulated at
 {PAPER_SPEED:g} m/s.
@@ -242,7 +337,7 @@ Read off the printed Fig. 5: R1(0.1 rad) is about 11 m and R1/R2 reaches about 1
 
 def reproduce(
     out_dir: str | os.PathLike[str],
-    which: Sequence[str] = ("fig5", "fig6", "fig7", "steady", "skid"),
+    which: Sequence[str] = ("fig5", "fig6", "fig7", "steady", "skid", "formulations"),
     *,
     vehicle: Vehicle | None = None,
     force: bool = True,
