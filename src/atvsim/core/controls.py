@@ -20,8 +20,7 @@ import math
 from . import params as P
 from . import state as S
 from ._jit import inline
-from .dynamics import WORKSPACE_SIZE, load_moments, rhs_ws, unit_block
-from .ground import unit_min_load_margin
+from .dynamics import WORKSPACE_SIZE, load_margin_of, rhs_ws
 from .kinematics import rear_velocity
 
 # header positions
@@ -184,20 +183,7 @@ RHS_WORKSPACE = 18 + WORKSPACE_SIZE
 @inline
 def load_margin(p, c, xe, u, z):
     """Smallest normal load relative to its unit's mean (< 0: lift-off), from a solved state."""
-    if mode_of(c) == S.MODE_PRESCRIBED:
-        ddalpha = u[S.DDALPHA]
-    else:
-        ddalpha = z[S.DDALPHA_OR_M]
-    mx1, my1, mx2, my2, _, _, _, _ = load_moments(
-        p, xe[S.V1X], xe[S.V1Y], xe[S.W1], xe[S.ALPHA], xe[S.DALPHA],
-        z[S.DV1X], z[S.DV1Y], z[S.DW1], ddalpha, z[S.JOINT_FX], z[S.JOINT_FY],
-    )
-    kind = int(p[P.TERRAIN_KIND])
-    m1, _, _, L1, _, n1 = unit_block(p, 0)
-    m2, _, _, L2, _, n2 = unit_block(p, 1)
-    a = unit_min_load_margin(kind, m1, p[P.G], L1, n1, p[P.B], mx1, my1)
-    b = unit_min_load_margin(kind, m2, p[P.G], L2, n2, p[P.B], mx2, my2)
-    return min(a, b)
+    return load_margin_of(p, xe, z, mode_of(c), u)
 
 
 @inline

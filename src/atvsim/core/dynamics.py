@@ -364,6 +364,12 @@ def rhs_from_basis(p, x, u, mode, basis, dx, z):
 @jit
 def min_load_margin(p, x, z, mode, u):
     """Smallest load over both units relative to the mean (< 0: a wheel or track end lifts off)."""
+    return load_margin_of(p, x, z, mode, u)
+
+
+@inline
+def load_margin_of(p, x, z, mode, u):
+    """:func:`min_load_margin`, inlined into compiled callers."""
     if mode == S.MODE_PRESCRIBED:
         ddalpha = u[S.DDALPHA]
     else:
