@@ -21,11 +21,10 @@ from scipy.integrate import solve_ivp
 
 from . import _validate as v
 from .core import dynamics as cd
-from .core import ground as cg
 from .core import params as P
 from .core import state as S
-from .core.kinematics import no_slip_yaw_rate, rear_velocity, side_slip_rate
-from .dynamics import STANDARD_GRAVITY, _basis_python, explain, model_array, unit_contact
+from .core.kinematics import no_slip_yaw_rate, rear_velocity
+from .dynamics import STANDARD_GRAVITY, _basis_python, explain, model_array
 from .drivers import PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
 from .errors import ConfigError
 from .results import EventRecord, SimulationResult
@@ -474,6 +473,9 @@ def outputs(model: Model, t: np.ndarray, y: np.ndarray) -> dict[str, np.ndarray]
         cols.setdefault(name, []).append(float(value))
 
     firm = p[P.TERRAIN_KIND] == P.TERRAIN_FIRM
+    XE = np.zeros((nt, S.N_STATE))
+    Z = np.zeros((nt, S.N_UNKNOWN))
+    DDA = np.zeros(nt)
     for i in range(nt):
         xe, u, z, dx = model.solve(float(t[i]), y[:, i])
         sol = explain(p, xe, u, model.mode, z, vehicle=veh, terrain=model.terrain)
@@ -503,41 +505,40 @@ def outputs(model: Model, t: np.ndarray, y: np.ndarray) -> dict[str, np.ndarray]
         put("joint_Fy_N", sol.joint_force[1])
         _, _, _, _, a1x, a1y, a2x, a2y = cd.load_moments(
             p, v1x, v1y, w1, a, da, sol.dv1x, sol.dv1y, sol.dw1, sol.ddalpha, *sol.joint_force)
+        XE[i], Z[i], DDA[i] = xe, z, sol.ddalpha
         w2dot = sol.dw1 - sol.ddalpha
         dv2x, dv2y = a2x + w2 * v2y, a2y - w2 * v2x
         for unit, (vx, vy, w, dvx, dvy) in enumerate(((v1x, v1y, w1, sol.dv1x, sol.dv1y), (v2x, v2y, w2, dv2x, dv2y))):
             k = unit + 1
             put(f"Mx{k}_Nm", sol.Mx[unit])
             put(f"My{k}_Nm", sol.My[unit])
-            dphi = w + float(side_slip_rate(vx, vy, dvx, dvy))
-            speed = math.hypot(vx, vy)
+            v2 = vx * vx + vy * vy
+            dphi = w + ((dvy * vx - vy * dvx) / v2 if v2 > 0 else 0.0)  # (7), (11)
+            speed = math.sqrt(v2)
             put(f"beta{k}_rad", math.atan2(vy, vx) if speed > 0 else 0.0)
             put(f"R{k}_m", speed / dphi if dphi != 0 else math.inf)
             put(f"D{k}_m", -vy / w if w != 0 else (0.0 if vy == 0 else math.copysign(math.inf, -vy)))
-            blk = veh.front if unit == 0 else veh.rear
-            contact = unit_contact(veh, unit, model.gravity)
             for tag, side in TRACKS:
                 y_j = side * veh.B / 2
                 put(f"phi{k}{tag}_rad", math.atan2(vy, vx - w * y_j) if (vy or vx - w * y_j) else 0.0)
-                if model.compiled_terrain:
-                    cl, cn = model.terrain.coefficients
-                    fx, fy, mz = cg.track_forces(int(p[P.TERRAIN_KIND]), blk.mass, model.gravity, blk.contact_length,
-                                                 float(blk.road_wheels), veh.B, cl, cn, p[P.EPS], vx, vy, w,
-                                                 sol.Mx[unit], sol.My[unit], side)
-                    put(f"res{k}{tag}_Fx_N", fx)
-                    put(f"res{k}{tag}_Fy_N", fy)
-                    put(f"res{k}{tag}_Mz_Nm", mz)
-                if firm:
-                    for kk in range(blk.road_wheels):
-                        put(f"N{k}{tag}_k{kk + 1}_N", cg.firm_wheel_load(
-                            blk.mass, model.gravity, blk.contact_length, float(blk.road_wheels), veh.B,
-                            sol.Mx[unit], sol.My[unit], side, kk))
-                elif model.compiled_terrain:
-                    p0, p1 = cg.soft_pressure(blk.mass, model.gravity, blk.contact_length, veh.B,
-                                              sol.Mx[unit], sol.My[unit], side)
-                    put(f"p{k}{tag}_front_N_m", p0 + p1 * blk.contact_length / 2)
-                    put(f"p{k}{tag}_rear_N_m", p0 - p1 * blk.contact_length / 2)
-            del contact
         put("dw2_rad_s2", w2dot)
         put("load_margin", sol.load_margin)
-    return {k: np.asarray(vals) for k, vals in cols.items()}
+    out = {k: np.asarray(vals) for k, vals in cols.items()}
+    if model.compiled_terrain:  # per-track forces and contact loads, in compiled code
+        nmax = max(veh.front.road_wheels, veh.rear.road_wheels) if firm else 2
+        forces = np.zeros((nt, 2, 2, 3))
+        loads = np.zeros((nt, 2, 2, nmax))
+        cd.contact_series(p, XE, Z, DDA, forces, loads)
+        for unit in range(2):
+            k = unit + 1
+            blk = veh.front if unit == 0 else veh.rear
+            for j, (tag, _) in enumerate(TRACKS):
+                for c, comp in enumerate(("Fx_N", "Fy_N", "Mz_Nm")):
+                    out[f"res{k}{tag}_{comp}"] = forces[:, unit, j, c].copy()
+                if firm:
+                    for kk in range(blk.road_wheels):
+                        out[f"N{k}{tag}_k{kk + 1}_N"] = loads[:, unit, j, kk].copy()
+                else:
+                    out[f"p{k}{tag}_front_N_m"] = loads[:, unit, j, 0].copy()
+                    out[f"p{k}{tag}_rear_N_m"] = loads[:, unit, j, 1].copy()
+    return out

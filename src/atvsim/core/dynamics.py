@@ -29,7 +29,7 @@ import numpy as np
 from . import params as P
 from . import state as S
 from ._jit import inline, jit
-from .ground import track_forces_affine, unit_min_load_margin
+from .ground import firm_wheel_load, soft_pressure, track_forces, track_forces_affine, unit_min_load_margin
 from .kinematics import rear_acceleration, rear_velocity
 
 
@@ -384,6 +384,52 @@ def load_margin_of(p, x, z, mode, u):
     a = unit_min_load_margin(kind, m1, p[P.G], L1, n1, p[P.B], mx1, my1)
     b = unit_min_load_margin(kind, m2, p[P.G], L2, n2, p[P.B], mx2, my2)
     return min(a, b)
+
+
+@jit
+def contact_series(p, XE, Z, DDA, forces, loads):
+    """Per-track ground forces and contact loads at many solved states (output tables).
+
+    Parameters
+    ----------
+    p : ndarray
+        Model parameters (a built-in terrain).
+    XE : ndarray (nt, N_STATE)
+        Effective states; ``Z`` (nt, N_UNKNOWN) the solved unknowns; ``DDA`` (nt,) ddalpha.
+    forces : ndarray (nt, 2, 2, 3)
+        Output: (unit, side left/right, Fx Fy Mz) ground force on each track, body frame.
+    loads : ndarray (nt, 2, 2, k)
+        Output: firm ground, the load under each road wheel (front first), N; soft ground,
+        the pressure at the front and rear track ends, N/m.
+    """
+    kind = int(p[P.TERRAIN_KIND])
+    g, B = p[P.G], p[P.B]
+    cl, cn, eps = p[P.C_LAT], p[P.C_LON], p[P.EPS]
+    for i in range(XE.shape[0]):
+        x = XE[i]
+        mx1, my1, mx2, my2, _, _, _, _ = load_moments(
+            p, x[S.V1X], x[S.V1Y], x[S.W1], x[S.ALPHA], x[S.DALPHA], Z[i, S.DV1X], Z[i, S.DV1Y], Z[i, S.DW1],
+            DDA[i], Z[i, S.JOINT_FX], Z[i, S.JOINT_FY])
+        v2x, v2y, w2 = rear_velocity(x[S.V1X], x[S.V1Y], x[S.W1], x[S.ALPHA], x[S.DALPHA], p[P.L1H], p[P.L2H])
+        for unit in range(2):
+            m, _, _, L, _, n = unit_block(p, unit)
+            if unit == 0:
+                vx, vy, w, Mx, My = x[S.V1X], x[S.V1Y], x[S.W1], mx1, my1
+            else:
+                vx, vy, w, Mx, My = v2x, v2y, w2, mx2, my2
+            for j in range(2):
+                side = 1.0 if j == 0 else -1.0
+                fx, fy, mz = track_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, Mx, My, side)
+                forces[i, unit, j, 0] = fx
+                forces[i, unit, j, 1] = fy
+                forces[i, unit, j, 2] = mz
+                if kind == P.TERRAIN_FIRM:
+                    for k in range(int(n + 0.5)):
+                        loads[i, unit, j, k] = firm_wheel_load(m, g, L, n, B, Mx, My, side, k)
+                else:
+                    p0, p1 = soft_pressure(m, g, L, B, Mx, My, side)
+                    loads[i, unit, j, 0] = p0 + p1 * L / 2
+                    loads[i, unit, j, 1] = p0 - p1 * L / 2
 
 
 def unified_form(p, x):
