@@ -199,7 +199,7 @@ def formulations_data(vehicle: Vehicle) -> pd.DataFrame:
     for form in ("consistent", "paper"):
         for sp in (1.0, 2.0):
             res = simulate(vehicle, soft, SpeedHold(speed=sp), steer, 50.0, dt=0.1, formulation=form,
-                           method="ros4", rtol=1e-7, atol=1e-9, events=(), x0={"v1x": sp})
+                           rtol=1e-7, atol=1e-9, events=(), x0={"v1x": sp})
             d = res.to_pandas()
             frames.append(pd.DataFrame({"case": "fig7", "formulation": form, "speed_m_s": sp, "t_s": d.t_s,
                                         "R1_m": np.abs(d.R1_m), "M_Nm": d.M_Nm, "load_margin": d.load_margin,
