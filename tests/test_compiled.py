@@ -16,7 +16,7 @@ from atvsim.core import state as S
 from atvsim.drivers import PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
 from atvsim.dynamics import model_array
 from atvsim.scenario import load_scenario
-from atvsim.simulate import ArticulationLimit, LiftOff, Model, SimulationError, Stall, simulate
+from atvsim.simulate import ArticulationLimit, Model, SimulationError, Stall, simulate
 from atvsim.terrain import FirmGround, SoftGround, Terrain, UnitContact
 
 VEH = preset("paper-fig5")

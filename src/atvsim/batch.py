@@ -36,7 +36,7 @@ from .core import integrate as ci
 from .core import state as S
 from .dynamics import STANDARD_GRAVITY, model_array
 from .errors import ConfigError
-from .profiles import Constant, Profile
+from .profiles import Constant, Profile, Table
 from .simulate import Event, LiftOff, Model, _initial_state
 from .terrain import Terrain
 from .vehicle import Vehicle
@@ -64,7 +64,7 @@ def _replace_path(obj: Any, path: list[str], value: Any, where: str) -> Any:
         raise ConfigError(f"{where}: {type(obj).__name__} has no field {name!r}")
     fields = {f.name for f in dataclasses.fields(obj) if f.init}
     if isinstance(obj, Profile):
-        fields -= {"times", "values"} if type(obj).__name__ != "Table" else set()
+        fields -= set() if isinstance(obj, Table) else {"times", "values"}
     if name not in fields:
         raise ConfigError(f"{where}: {type(obj).__name__} has no parameter {name!r}; allowed are "
                           f"{', '.join(sorted(fields))}")
@@ -357,11 +357,7 @@ def _summary(cols: dict[str, np.ndarray], n: int, XF: np.ndarray, EV: np.ndarray
     messages = []
     for r in range(n):
         if status[r] == ci.STATUS_FAILED:
-            reason = cp.FAIL_REASONS.get(int(INFO[r, ci.INFO_FAIL]), "failure")
-            if int(INFO[r, ci.INFO_FAIL]) == ci.FAIL_NONFINITE:
-                reason += f" of {S.STATE_NAMES[int(INFO[r, ci.INFO_FAIL_INDEX])]}"
-            messages.append(f"solver {method!r} failed at t = {INFO[r, ci.INFO_T]:.6g} s "
-                            f"(step {INFO[r, ci.INFO_H]:.3g} s): {reason}")
+            messages.append(cp.failure_message(method, INFO[r]))
         elif status[r] == ci.STATUS_EVENT:
             messages.append(f"{cp.EVENT_NAMES[ev_id[r]]} at t = {INFO[r, ci.INFO_T]:.6g} s")
         else:

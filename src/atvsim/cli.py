@@ -94,18 +94,13 @@ def _cmd_path(args: argparse.Namespace) -> int:
 
 
 def _save_plot(res: Any, path: str, force: bool) -> None:
-    import io as _io
-
-    from .io import atomic_write
-    from .plot import new_figure
+    from .plot import new_figure, save_png
 
     fig, ax = new_figure()
     res.plot(ax=ax)
     ax.set_title(f"{res.vehicle.name or 'vehicle'}: steer {res.steer.spec()}, speed {res.speed.spec()}",
                  fontsize="small")
-    buf = _io.BytesIO()
-    fig.savefig(buf, format="png", dpi=200)
-    atomic_write(path, lambda fh: fh.write(buf.getvalue()), force=force)
+    save_png(fig, path, dpi=200, force=force)
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
@@ -176,16 +171,11 @@ class _progress:
 
 
 def _save_sim_plot(res: Any, path: str, force: bool) -> None:
-    import io as _io
-
-    from .io import atomic_write
-    from .plot import new_figure
+    from .plot import new_figure, save_png
 
     fig, axes = new_figure(2, 2, figsize=(10, 7.5))
     res.plot(axes=axes)
-    buf = _io.BytesIO()
-    fig.savefig(buf, format="png", dpi=150)
-    atomic_write(path, lambda fh: fh.write(buf.getvalue()), force=force)
+    save_png(fig, path, dpi=150, force=force)
 
 
 def _cmd_steady(args: argparse.Namespace) -> int:
@@ -211,16 +201,11 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     for _, r in bad.iterrows():
         print(f"no steady state at alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s: {r.reason}", file=sys.stderr)
     if args.plot:
-        import io as _io
-
-        from .io import atomic_write
-        from .plot import new_figure, plot_steady
+        from .plot import new_figure, plot_steady, save_png
 
         fig, axes = new_figure(1, 2, figsize=(11, 4.2))
         plot_steady(table, axes=axes, label=terrain.name or terrain.kind)
-        buf = _io.BytesIO()
-        fig.savefig(buf, format="png", dpi=200)
-        atomic_write(args.plot, lambda fh: fh.write(buf.getvalue()), force=args.force)
+        save_png(fig, args.plot, dpi=200, force=args.force)
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0
 

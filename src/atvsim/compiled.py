@@ -24,7 +24,8 @@ from .drivers import PrescribedSteer, SpeedHold, SteerMoment, SteerServo, Thrust
 from .errors import ConfigError
 from .profiles import Profile, Sine, _PiecewiseLinear
 
-__all__ = ["COMPILED_METHODS", "control_array", "breakpoints_array", "method_code", "EVENT_NAMES", "FAIL_REASONS"]
+__all__ = ["COMPILED_METHODS", "control_array", "breakpoints_array", "method_code", "EVENT_NAMES", "FAIL_REASONS",
+           "failure_message"]
 
 #: Compiled integration methods (name -> core code).
 COMPILED_METHODS = {"rk4": ci.METHOD_RK4, "dopri5": ci.METHOD_DOPRI5, "ros23": ci.METHOD_ROS23,
@@ -35,6 +36,15 @@ EVENT_NAMES = {C.EVENT_LIFT_OFF: "lift-off", C.EVENT_ARTICULATION_LIMIT: "articu
 #: Failure reasons by core code.
 FAIL_REASONS = {ci.FAIL_NONFINITE: "non-finite derivative", ci.FAIL_SINGULAR: "singular dynamics matrix",
                 ci.FAIL_MAX_STEPS: "too many steps", ci.FAIL_STEP_SIZE: "step size too small"}
+
+
+def failure_message(method: str, info: np.ndarray) -> str:
+    """Why and where a compiled run failed, from its ``info`` array: method, time, step, reason."""
+    code = int(info[ci.INFO_FAIL])
+    reason = FAIL_REASONS.get(code, "failure")
+    if code == ci.FAIL_NONFINITE:
+        reason += f" of {S.STATE_NAMES[int(info[ci.INFO_FAIL_INDEX])]}"
+    return f"solver {method!r} failed at t = {info[ci.INFO_T]:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason}"
 
 
 def method_code(method: str) -> int:

@@ -16,7 +16,7 @@ from typing import Any, BinaryIO
 
 from .errors import ConfigError
 
-__all__ = ["atomic_write", "check_writable", "read_toml", "write_text_atomic"]
+__all__ = ["atomic_write", "check_writable", "parquet_bytes", "read_toml", "write_bytes_atomic", "write_text_atomic"]
 
 
 def check_writable(path: str | os.PathLike[str], *, force: bool = True) -> Path:
@@ -76,6 +76,20 @@ def atomic_write(
             pass
         raise
     return p
+
+
+def write_bytes_atomic(path: str | os.PathLike[str], data: bytes, *, force: bool = True) -> Path:
+    """:func:`atomic_write` of ready bytes (a rendered figure, a Parquet table)."""
+    return atomic_write(path, lambda fh: fh.write(data), force=force)
+
+
+def parquet_bytes(table: Any) -> bytes:
+    """A pandas DataFrame as Parquet bytes (pyarrow), without its index."""
+    import io
+
+    buf = io.BytesIO()
+    table.to_parquet(buf, index=False)
+    return buf.getvalue()
 
 
 def write_text_atomic(path: str | os.PathLike[str], text: str, *, force: bool = True) -> Path:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover
     from .path import KinematicPath
 
-__all__ = ["plot_path", "plot_simulation", "plot_steady", "new_figure"]
+__all__ = ["plot_path", "plot_simulation", "plot_steady", "new_figure", "save_png"]
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] = (6.4, 4.8)) -> tuple[Any, Any]:
@@ -25,12 +25,24 @@ def new_figure(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] =
     return fig, axes
 
 
-def _axes(ax: Any) -> Any:
+def save_png(fig: Any, path: Any, *, dpi: int = 200, force: bool = True) -> Any:
+    """Render ``fig`` as PNG and write it atomically (``force=False`` refuses to overwrite)."""
+    import io
+
+    from .io import write_bytes_atomic
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return write_bytes_atomic(path, buf.getvalue(), force=force)
+
+
+def _axes(ax: Any, nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] | None = None) -> Any:
+    """``ax`` if given, else new pyplot axes (so interactive sessions show them)."""
     if ax is not None:
         return ax
     import matplotlib.pyplot as plt
 
-    _, ax = plt.subplots(layout="constrained")
+    _, ax = plt.subplots(nrows, ncols, figsize=figsize, layout="constrained")
     return ax
 
 
@@ -77,11 +89,7 @@ def plot_simulation(result: Any, axes: Any = None) -> Any:
     """
     import numpy as np
 
-    if axes is None:
-        import matplotlib.pyplot as plt
-
-        _, axes = plt.subplots(2, 2, figsize=(10, 7.5), layout="constrained")
-    ax = np.asarray(axes).ravel()
+    ax = np.asarray(_axes(axes, 2, 2, (10, 7.5))).ravel()
     t = result["t_s"]
     plot_path(result, ax=ax[0])
     ax[0].set_title("path", fontsize="medium")
@@ -128,11 +136,7 @@ def plot_steady(table: Any, axes: Any = None, *, label: str = "", kinematic: boo
     """
     import numpy as np
 
-    if axes is None:
-        import matplotlib.pyplot as plt
-
-        _, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
-    ax = np.asarray(axes).ravel()
+    ax = np.asarray(_axes(axes, 1, 2, (11, 4.2))).ravel()
     pre = f"{label}, " if label else ""
     for speed, block in table.groupby("speed_m_s", sort=True):
         ok = block[block.converged]

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io as _io
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -12,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from .errors import ConfigError
-from .io import atomic_write
+from .io import atomic_write, parquet_bytes, write_bytes_atomic
 
 __all__ = ["SimulationResult", "EventRecord"]
 
@@ -107,10 +106,7 @@ class SimulationResult:
 
     def to_parquet(self, path: str | os.PathLike[str], *, force: bool = True) -> Path:
         """Write the table as Parquet (pyarrow) atomically."""
-        df = self.to_pandas()
-        buf = _io.BytesIO()
-        df.to_parquet(buf, index=False)
-        return atomic_write(path, lambda fh: fh.write(buf.getvalue()), force=force)
+        return write_bytes_atomic(path, parquet_bytes(self.to_pandas()), force=force)
 
     def save(self, path: str | os.PathLike[str], *, force: bool = True) -> Path:
         """Write CSV or Parquet by the file's suffix (``.csv``, ``.parquet``)."""

@@ -427,10 +427,9 @@ def _simulate_compiled(model: Model, x: np.ndarray, t_end: float, t_out: np.ndar
                  h, max_step, max_steps)
     info = raw["info"]
     records = []
-    by_type = {type(ev): ev for ev in events}
-    kinds = {0: LiftOff, 1: ArticulationLimit, 2: Stall}
+    by_name = {ev.name: ev for ev in events}
     for k, te, _ in raw["events"]:
-        ev = by_type[kinds[int(k)]]
+        ev = by_name[cp.EVENT_NAMES[int(k)]]
         records.append(EventRecord(ev.name, float(te), ev.terminal, ev.describe(float(te))))
     t_all = t_out[: raw["y"].shape[0]]
     y_all = raw["y"].T
@@ -443,11 +442,7 @@ def _simulate_compiled(model: Model, x: np.ndarray, t_end: float, t_out: np.ndar
         status = "event"
         message = next((r.message for r in records if r.terminal and r.time == t_reach), "event")
     elif st == ci.STATUS_FAILED:
-        reason = cp.FAIL_REASONS.get(int(info[ci.INFO_FAIL]), "failure")
-        if int(info[ci.INFO_FAIL]) == ci.FAIL_NONFINITE:
-            reason += f" of {S.STATE_NAMES[int(info[ci.INFO_FAIL_INDEX])]}"
-        message = (f"solver {method!r} failed at t = {t_reach:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason} "
-                   f"(state {_named(raw['x_final'])})")
+        message = f"{cp.failure_message(method, info)} (state {_named(raw['x_final'])})"
         success, status = False, "failed"
         if raise_on_failure:
             raise SimulationError(message)

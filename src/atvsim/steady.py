@@ -25,7 +25,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -124,7 +124,6 @@ class _Problem:
             raise ConfigError("terrain.regularisation_speed = 0: the steady solver needs a value > 0 m/s")
         self.vehicle, self.terrain, self.gravity = vehicle, terrain, gravity
         self.p = model_array(vehicle, terrain, gravity=gravity, formulation=formulation)
-        self.formulation = formulation
         self.mass = vehicle.m1 + vehicle.m2
 
     def solve(self, x: np.ndarray, thrusts: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
@@ -269,11 +268,11 @@ def steady_turn(
             return st
         fallback = fallback if fallback is not None and fallback.reason != "diverged" else st
     # no valid solution from the seeds: relax to it with the time simulation, then polish
-    y0 = _relax(vehicle, terrain, alpha, speed, rule, gravity, formulation)
+    y0, lifted = _relax(vehicle, terrain, alpha, speed, rule, gravity, formulation)
     if y0 is None:
         st = fallback if fallback is not None else _attempt(prob, F, alpha, speed, rule, seeds[-1], scale, tol, 0)
-        return dataclasses.replace(st, converged=False, reason="lift-off") if st.reason == "diverged" and \
-            _relax_lifted(vehicle, terrain, alpha, speed, rule, gravity, formulation) else st
+        return dataclasses.replace(st, converged=False, reason="lift-off") if st.reason == "diverged" and lifted \
+            else st
     st = _attempt(prob, F, alpha, speed, rule, y0, scale, tol, max_iter)
     return st if st.converged or fallback is None else (st if st.reason != "diverged" else fallback)
 
@@ -287,37 +286,29 @@ def _attempt(prob: _Problem, F: Any, alpha: float, speed: float, rule: ThrustSpl
     return _finish(prob, alpha, speed, y[0], y[1], rule.split(y[2]), ok, it, res, y[2])
 
 
-def _relax_run(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
-               gravity: float, formulation: str = "consistent") -> Any:
-    from .drivers import PrescribedSteer, SpeedHold
-    from .simulate import LiftOff, simulate
-
-    x0 = {"alpha": alpha, "v1x": speed,
-          "w1": float(no_slip_yaw_rate(speed, alpha, 0.0, vehicle.L1H, vehicle.L2H))}
-    return simulate(vehicle, terrain, SpeedHold(speed=speed, split=rule), PrescribedSteer(alpha=alpha),
-                    RELAX_TIME, x0=x0, dt=RELAX_TIME / 10, method="LSODA", rtol=1e-8, atol=1e-10,
-                    events=(LiftOff(),), gravity=gravity, raise_on_failure=False, formulation=formulation)
-
-
 #: Simulated time (s) of the pseudo-transient relaxation used when Newton's method fails.
 RELAX_TIME = 40.0
 
 
 def _relax(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
-           gravity: float, formulation: str = "consistent") -> np.ndarray | None:
-    """Pseudo-transient continuation: run the dynamics at constant alpha under a PI speed
-    hold and return its final (v1y, w, T), or None if it lifts off or fails."""
-    res = _relax_run(vehicle, terrain, alpha, speed, rule, gravity, formulation)
+           gravity: float, formulation: str = "consistent") -> tuple[np.ndarray | None, bool]:
+    """Pseudo-transient continuation: run the dynamics at constant alpha under a PI speed hold.
+
+    Returns its final (v1y, w, T), or None if it did not complete, and whether it lifted off.
+    """
+    from .drivers import PrescribedSteer, SpeedHold
+    from .simulate import LiftOff, simulate
+
+    x0 = {"alpha": alpha, "v1x": speed,
+          "w1": float(no_slip_yaw_rate(speed, alpha, 0.0, vehicle.L1H, vehicle.L2H))}
+    res = simulate(vehicle, terrain, SpeedHold(speed=speed, split=rule), PrescribedSteer(alpha=alpha),
+                   RELAX_TIME, x0=x0, dt=RELAX_TIME / 10, method="LSODA", rtol=1e-8, atol=1e-10,
+                   events=(LiftOff(),), gravity=gravity, raise_on_failure=False, formulation=formulation)
+    lifted = any(e.name == "lift-off" for e in res.events)
     if res.status != "completed":
-        return None
+        return None, lifted
     T = res["F1L_N"][-1] + res["F1R_N"][-1] + res["F2L_N"][-1] + res["F2R_N"][-1]
-    return np.array([res["v1y_m_s"][-1], res["w1_rad_s"][-1], T])
-
-
-def _relax_lifted(vehicle: Vehicle, terrain: Terrain, alpha: float, speed: float, rule: ThrustSplit,
-                  gravity: float, formulation: str = "consistent") -> bool:
-    res = _relax_run(vehicle, terrain, alpha, speed, rule, gravity, formulation)
-    return any(e.name == "lift-off" for e in res.events)
+    return np.array([res["v1y_m_s"][-1], res["w1_rad_s"][-1], T]), lifted
 
 
 def steady_sweep(
@@ -456,8 +447,3 @@ def skid_comparison(
     return pd.DataFrame(rows, columns=["alpha_rad", "R1_m", "power_articulated_W", "power_skid_W",
                                        "power_ratio_skid_over_articulated", "converged_articulated",
                                        "converged_skid"])
-
-
-def as_dict(st: SteadyState) -> dict[str, Any]:
-    """A steady state as a plain dict."""
-    return asdict(st)

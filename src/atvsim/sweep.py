@@ -32,6 +32,7 @@ per-chunk counts in memory.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import os
@@ -49,7 +50,7 @@ import pandas as pd
 from . import _validate as v
 from .compiled import COMPILED_METHODS
 from .errors import ConfigError
-from .io import atomic_write, read_toml, write_text_atomic
+from .io import parquet_bytes, read_toml, write_bytes_atomic, write_text_atomic
 from .scenario import Scenario, load_scenario, scenario_from_dict
 
 __all__ = ["SweepSpec", "SweepReport", "load_sweep_spec", "sweep_spec_from_dict", "run_sweep", "load_sweep",
@@ -209,8 +210,7 @@ def sweep_spec_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] =
     source = json.dumps({"scenario": sc_source, "kind": kind, "parameters": params, "runs": runs, "chunk": chunk,
                          "seed": seed, "method": method, "rtol": rtol, "atol": atol, "h": h,
                          "formulation": formulation}, sort_keys=True)
-    return SweepSpec(scenario=scenario, kind=kind, parameters=params, runs=runs, chunk_size=chunk, seed=seed,
-                     method=method, rtol=rtol, atol=atol, h=h, formulation=formulation, source=source)
+    return dataclasses.replace(spec, source=source)
 
 
 def load_sweep_spec(path: str | os.PathLike[str]) -> SweepSpec:
@@ -355,16 +355,7 @@ def _prepare(spec: SweepSpec, out: Path, force: bool) -> list[int]:
 
 
 def _write_part(out: Path, k: int, df: pd.DataFrame) -> None:
-    buf = _table_bytes(df)
-    atomic_write(_part_path(out, k), lambda fh: fh.write(buf))
-
-
-def _table_bytes(df: pd.DataFrame) -> bytes:
-    import io
-
-    b = io.BytesIO()
-    df.to_parquet(b, index=False)
-    return b.getvalue()
+    write_bytes_atomic(_part_path(out, k), parquet_bytes(df))
 
 
 def _local_iter(spec: SweepSpec, todo: list[int]) -> Iterator[tuple[int, pd.DataFrame]]:

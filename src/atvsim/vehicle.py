@@ -252,8 +252,8 @@ class Vehicle:
                 try:
                     top[role] = dataclasses.replace(base, **ch)
                 except ConfigError as exc:
-                    field = str(exc).split(" ", 1)[0]
-                    sym = _SYMBOL_OF.get((role, field))
+                    bad = str(exc).split(" ", 1)[0]
+                    sym = _SYMBOL_OF.get((role, bad))
                     raise ConfigError(f"{sym + ': ' if sym else ''}{role}.{exc}") from None
         return dataclasses.replace(self, **top)
 

@@ -30,7 +30,7 @@ from . import params as P
 from . import state as S
 from ._jit import inline, jit
 from .ground import firm_wheel_load, soft_pressure, track_forces, track_forces_affine, unit_min_load_margin
-from .kinematics import rear_acceleration, rear_velocity
+from .kinematics import rear_velocity
 
 
 @inline

@@ -7,7 +7,6 @@ discrepancy with the printed paper).
 
 from __future__ import annotations
 
-import io as _io
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -17,10 +16,10 @@ import numpy as np
 import pandas as pd
 
 from ..errors import ConfigError
-from ..io import atomic_write, check_writable, write_text_atomic
+from ..io import check_writable, write_text_atomic
 from ..kinematics import kinematics_table
 from ..path import simulate_path
-from ..plot import new_figure
+from ..plot import new_figure, save_png
 from ..profiles import Ramp
 from ..vehicle import Vehicle, preset
 from .discrepancies import as_markdown
@@ -261,10 +260,7 @@ FIGURES: dict[str, tuple[Callable[[Vehicle], pd.DataFrame], Callable[[pd.DataFra
 
 
 def _save_png(fig: Any, path: Path, force: bool) -> None:
-    buf = _io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI)
-    data = buf.getvalue()
-    atomic_write(path, lambda fh: fh.write(data), force=force)
+    save_png(fig, path, dpi=DPI, force=force)
 
 
 def _save_csv(df: pd.DataFrame, path: Path, force: bool) -> None:
