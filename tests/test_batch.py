@@ -46,6 +46,12 @@ def test_each_run_equals_the_single_run_and_the_reference():
                  + ref["F2L_N"] * (v2x - w2 * hb) + ref["F2R_N"] * (v2x + w2 * hb))
         assert row.energy_J == pytest.approx(np.trapezoid(power, ref.time), rel=1e-4)
         assert row.R1_final_m == pytest.approx(np.hypot(v1x[-1], ref["v1y_m_s"][-1]) / abs(w1[-1]), rel=1e-6)
+    # the long table: one row per run and output time, each run's rows its own trajectory in time order
+    df = b.to_pandas()
+    assert len(df) == 3 * b.time.size and list(df.columns[:2]) == ["run", "t_s"]
+    for r in range(3):
+        rows = df[df.run == r]
+        assert np.array_equal(rows.t_s, b.time) and np.array_equal(rows.y1_m, b.trace(r)["y1"])
 
 
 def test_events_and_status_per_run():

@@ -75,19 +75,21 @@ def test_a_positive_differential_turns_left(method):
 # ---------------------------------------------------------------- the speed hold's default gains
 
 
+@pytest.mark.parametrize("v0", [0.5, 1.5], ids=["accelerating", "braking"])
 @pytest.mark.parametrize("method", ["LSODA", "ros4"])
-def test_default_speed_hold_is_critically_damped(method):
+def test_default_speed_hold_is_critically_damped(method, v0):
     """Documented defaults: kp = ki = 4 (m1 + m2) and feed-forward c_lon (m1 + m2) g. Straight,
     every track line above the regularisation speed, the feed-forward cancels the resistance and
     the error e = v_ref - v obeys e'' + 4 e' + 4 e = 0, e(0) = e0, e'(0) = -4 e0:
-    e(t) = e0 (1 - 2 t) exp(-2 t)."""
-    res = simulate(Model(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.0), events=()), 4.0, dt=0.25, x0={"v1x": 0.5}, method=method, rtol=1e-10, atol=1e-12)
-    t = res.time
-    e = 0.5 * (1 - 2 * t) * np.exp(-2 * t)
+    e(t) = e0 (1 - 2 t) exp(-2 t). Starting too fast (e0 < 0) the total thrust is negative: it brakes."""
+    res = simulate(Model(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.0), events=()), 4.0, dt=0.25, x0={"v1x": v0}, method=method, rtol=1e-10, atol=1e-12)
+    t, e0 = res.time, 1.0 - v0
+    e = e0 * (1 - 2 * t) * np.exp(-2 * t)
     assert res["v1x_m_s"] == pytest.approx(1.0 - e, abs=1e-7)
     total = res["F1L_N"] + res["F1R_N"] + res["F2L_N"] + res["F2R_N"]
-    assert total == pytest.approx(0.06 * MASS * G + MASS * 0.5 * np.exp(-2 * t) * (4 - 4 * t), rel=1e-6)
-    assert total[0] == pytest.approx(0.06 * MASS * G + 4 * MASS * 0.5, rel=1e-12)
+    assert total == pytest.approx(0.06 * MASS * G + MASS * e0 * np.exp(-2 * t) * (4 - 4 * t), rel=1e-6)
+    assert total[0] == pytest.approx(0.06 * MASS * G + 4 * MASS * e0, rel=1e-12)
+    assert (total[0] < 0) == (e0 < 0)
 
 
 def test_speed_hold_gains_and_limit():
