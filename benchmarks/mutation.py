@@ -11,7 +11,9 @@ and the file is restored. Outcomes:
 - ``error``: pytest could not run the tests (collection or import error: also a detection);
 - ``survived``: every mapped test passed.
 
-Score = (killed + timeout + error) / total.
+Score = (killed + timeout + error) / (total - equivalent). An *equivalent* mutation changes the
+text but not the behaviour (no test can kill it); it stays in the list with ``equivalent="the
+reason"``, is not run, and is reported apart.
 
 Two stages per mutation. The first runs the few tests that should catch it (test functions or
 single parametrised cases: ``file::test`` or ``file::test[id]``); only a survivor of the first
@@ -33,13 +35,16 @@ Before a stage runs on a mutation, its tests must have passed once unmutated in 
 (a failing baseline is an error of the trial, not a kill); the baselines run once per test.
 
 Every result is appended to a log file as it comes (``--log``, JSON lines); ``--resume`` skips
-the mutations already in the log with the same snippet, so a cut-off run loses nothing.
+the mutations already in the log with the same snippet, so a cut-off run loses nothing;
+``--retry`` (with ``--resume``) runs again those whose last record is ``survived`` or ``timeout``
+(after a test was added for them).
 
 Usage::
 
     python benchmarks/mutation.py --list                     # check every snippet, print the list
     python benchmarks/mutation.py --log /tmp/mut.jsonl        # every mutation
     python benchmarks/mutation.py --log /tmp/mut.jsonl --resume
+    python benchmarks/mutation.py --log /tmp/mut.jsonl --resume --retry   # survivors again
     python benchmarks/mutation.py G1 D5 --verbose             # some of them, with pytest's output on survival
     python benchmarks/mutation.py --area events
     python benchmarks/mutation.py --report /tmp/mut.jsonl     # the score of a log
@@ -66,7 +71,7 @@ PKG = "src/atvsim"
 #: pointed test run uncompiled on a loaded machine
 TEST_TIMEOUT = 300
 #: wall-clock limit of one mutated stage (s)
-RUN_TIMEOUT = 2400
+RUN_TIMEOUT = 1200
 #: tests that need numba itself (or take minutes uncompiled): left out of the uncompiled stages
 NOJIT_DESELECT = (
     "tests/test_compiled.py::test_compiled_entry_points_load_from_the_disk_cache",
@@ -86,6 +91,7 @@ class Mutation:
     fallback: tuple[str, ...] = ()  # second stage, only on survival of the first
     jit: bool = False  # first stage with numba (else ATVSIM_DISABLE_JIT=1); the second stage always uses numba
     why: str = field(default="", compare=False)
+    equivalent: str = field(default="", compare=False)  # why no test can kill it (then it is not run)
 
     def describe(self) -> str:
         o = " ".join(self.old.split())
@@ -114,6 +120,14 @@ F_INTEG = ("tests/test_compiled.py", "tests/test_events.py", "tests/test_drivers
 F_PAPER = ("tests/test_load_transfer.py", "tests/test_formulations.py", "tests/test_appendix.py",
            "tests/test_steady.py")
 F_OUT = ("tests/test_outputs.py", "tests/test_load_transfer.py", "tests/test_dynamics.py", "tests/test_batch.py")
+F_SLOPE = ("tests/test_slopes.py", "tests/test_linearize.py")
+F_HYD = ("tests/test_hydraulics.py", "tests/test_drivers.py")
+F_PF = ("tests/test_pathfollow.py", "tests/test_drivers.py")
+F_PROF = ("tests/test_profiles.py", "tests/test_path.py", "tests/test_compiled.py", "tests/test_drivers.py")
+F_PATH = ("tests/test_path.py", "tests/test_paper_figures.py", "tests/test_cli.py")
+F_STEADY = ("tests/test_steady.py",)
+F_VAL = ("tests/test_bad_inputs.py", "tests/test_vehicle.py", "tests/test_scenario.py")
+F_BATCH = ("tests/test_batch.py", "tests/test_sweep.py")
 F_IO = ("tests/test_vehicle.py", "tests/test_terrain.py", "tests/test_outputs.py", "tests/test_scenario.py",
         "tests/test_cli.py", "tests/test_dynamics.py")
 
@@ -132,6 +146,12 @@ ORDERS = _t("test_compiled.py", "test_fixed_step_convergence_order")
 DEFAULTS = _t("test_drivers.py", "test_documented_defaults")
 SERVO = _t("test_drivers.py", "test_servo_law_by_hand")
 RADIUS = _t("test_outputs.py", "test_turning_radius_is_speed_over_course_rate")
+SLOPE3D = _t("test_slopes.py", "test_loads_balance_in_three_dimensions_at_random_states_on_a_slope")
+HYD_GEOM = _t("test_hydraulics.py", "test_length_and_arm_by_law_of_cosines_and_heron")
+PROF = _t("test_profiles.py")
+STEADY = _t("test_steady.py", "test_steady_state_stays_steady_under_constant_inputs", "test_mirror_symmetry",
+            "test_skid_turn_hits_its_radius_and_costs_more_power")
+SLIP = _t("test_outputs.py", "test_icr_offset_and_track_slip_angles_mean_what_they_say")
 
 
 def ev(name: str, *cases: str) -> tuple[str, ...]:
@@ -345,10 +365,10 @@ MUTATIONS: list[Mutation] = [
       "    if direction < 0:\n        return g0\n", ev("test_articulation_limit_time", "LSODA-starts-beyond"), F_EVENTS,
       why="no event at t0 for a value that starts on its event side"),
     M("E13", "events", "core/events.py", "return (ga > 0.0) != (gb > 0.0)", "return (ga >= 0.0) != (gb >= 0.0)",
-      ev("test_non_terminal_events_in_each_direction", "LSODA-jumps-either", "dopri5-jumps-either"), F_EVENTS,
+      ev("test_non_terminal_events_in_each_direction", "LSODA-exact-zero-either", "dopri5-exact-zero-either"), F_EVENTS,
       why="direction 0: an exact zero on the wrong side"),
     M("E14", "events", "core/events.py", "while j > 0 and times[j - 1] > te:", "while j > 0 and times[j - 1] < te:",
-      ev("test_non_terminal_events_in_each_direction", "dopri5-sine-either"), F_EVENTS,
+      ev("test_events_of_one_step_are_recorded_in_time_order", "dopri5"), F_EVENTS,
       why="events of one step out of time order"),
     M("E15", "events", "core/events.py", "        if w < 1e-13:\n", "        if w < 1e-6:\n",
       ev("test_stall_time", "dopri5-jump-inside-a-step"), F_EVENTS,
@@ -364,7 +384,8 @@ MUTATIONS: list[Mutation] = [
       why="index off by one: 'direction' read as 'terminal'"),
     M("E21", "events", "sim/ivp.py", "return math.ulp(0.0) if ev.direction > 0 else -math.ulp(0.0)",
       "return -math.ulp(0.0) if ev.direction > 0 else math.ulp(0.0)",
-      ev("test_non_terminal_events_in_each_direction", "LSODA-jumps-either"), F_EVENTS, why="solve_ivp path: an exact zero moved off the event side"),
+      ev("test_non_terminal_events_in_each_direction", "LSODA-exact-zero-falling", "LSODA-exact-zero-either"), F_EVENTS,
+      why="solve_ivp path: an exact zero moved off the event side"),
     M("E22", "events", "sim/ivp.py", "hit = point_events(g_left, values(ta, x), ta)",
       "hit = point_events(values(ta, x), g_left, ta)", ev("test_articulation_limit_time", "LSODA-jump-at-a-breakpoint"),
       F_EVENTS),
@@ -374,7 +395,7 @@ MUTATIONS: list[Mutation] = [
       ev("test_non_terminal_events_in_each_direction", "LSODA-jumps-falling"), F_EVENTS),
     M("E26", "events", "sim/assembly.py",
       "out[C.EVENT_LIFT_OFF] = margin - self.controls[C.EV_LIFT_THRESHOLD]",
-      "out[C.EVENT_LIFT_OFF] = margin + self.controls[C.EV_LIFT_THRESHOLD]", _t("test_drivers.py", "test_lift_off_threshold[LSODA]"), F_EVENTS,
+      "out[C.EVENT_LIFT_OFF] = margin + self.controls[C.EV_LIFT_THRESHOLD]", _t("test_drivers.py", "test_lift_off_threshold_of_a_user_terrain"), F_EVENTS,
       why="lift-off threshold of a user terrain model"),
     # ------------------------------------------------------------------ the paper formulation
     M("P1", "paper", "core/dynamics.py", "m2 * phi2 * v2y, -m2 * phi2 * v2x", "-m2 * phi2 * v2y, m2 * phi2 * v2x",
@@ -415,9 +436,9 @@ MUTATIONS: list[Mutation] = [
     M("O3", "io", "core/outputs.py", "row[1] = xe[S.Y1] - L1H * math.sin(th1) - L2H * math.sin(th2)",
       "row[1] = xe[S.Y1] - L1H * math.sin(th1) - L2H * math.sin(th1)",
       _t("test_outputs.py", "test_rear_position_moves_with_the_rear_velocity"), F_OUT),
-    M("O12", "io", "core/outputs.py", "row[o + 4] = -vy / w", "row[o + 4] = vy / w", _t("test_outputs.py"), F_OUT,
+    M("O12", "io", "core/outputs.py", "row[o + 4] = -vy / w", "row[o + 4] = vy / w", SLIP, F_OUT,
       why="ICR offset D"),
-    M("O13", "io", "core/outputs.py", "y = hb if j == 0 else -hb", "y = -hb if j == 0 else hb", _t("test_outputs.py"),
+    M("O13", "io", "core/outputs.py", "y = hb if j == 0 else -hb", "y = -hb if j == 0 else hb", SLIP,
       F_OUT, why="track slip angles left/right"),
     M("O14", "io", "core/outputs.py", "dv2x = a2x + w2 * v2y", "dv2x = a2x - w2 * v2y", RADIUS, F_OUT),
     M("O15", "io", "core/outputs.py", "row[o + 2] = math.atan2(vy, vx) if speed > 0.0 else 0.0",
@@ -437,14 +458,15 @@ MUTATIONS: list[Mutation] = [
     M("O4", "io", "sim/results.py", 'float_format="%.10g"', 'float_format="%.5g"',
       _t("test_outputs.py", "test_files_hold_the_numbers"), F_IO),
     M("O5", "io", "io.py", "    p = check_writable(path, force=force)\n", "    p = check_writable(path)\n",
-      _t("test_cli.py", "test_path_writes_csv_and_plot"), F_IO, why="an existing output overwritten without force"),
+      _t("test_cli.py", "test_path_writes_csv_and_plot") + _t("test_vehicle.py", "test_toml_round_trip"), F_IO,
+      why="an existing output overwritten without force"),
     M("O6", "io", "model/vehicle.py", r""".replace('"', '\\"') + '"'""", """ + '"'""",
       _t("test_vehicle.py", "test_toml_round_trip"), F_IO),
     M("O7", "io", "sim/scenario.py", 'init = {k: v.real(f"{where}: initial.{k}", val) for k, val in initial.items()}',
-      "init = {}", _t("test_scenario.py", "test_scenario_parsing"), F_IO, why="the [initial] table ignored"),
+      "init = {}", _t("test_scenario.py", "test_scenario_parsing", "test_straight_example_matches_closed_form"), F_IO, why="the [initial] table ignored"),
     M("O8", "io", "sim/options.py", "    dt: float = 0.05\n", "    dt: float = 0.1\n", DEFAULTS, F_IO),
     M("O9", "io", "sim/scenario.py", 'lift = data.get("lift_off", True)', 'lift = data.get("lift_off", False)',
-      _t("test_scenario.py", "test_scenario_parsing"), F_IO),
+      _t("test_scenario.py", "test_scenario_parsing", "test_lift_off_is_reported_on_the_cli"), F_IO),
     M("O10", "io", "cli/_common.py", "    return load_vehicle(name)\n", '    return load_vehicle("paper-fig5")\n',
       _t("test_cli.py", "test_kinematics_from_toml"), F_IO),
     M("O11", "io", "model/vehicle.py", "lines.append(f\"{fname} = {value!r}  # {sym}\")",
@@ -454,8 +476,83 @@ MUTATIONS: list[Mutation] = [
     M("O21", "io", "sim/assembly.py",
       "x[S.W1] = no_slip_yaw_rate(x[S.V1X], a0, da0, self.vehicle.L1H, self.vehicle.L2H)",
       "x[S.W1] = no_slip_yaw_rate(x[S.V1X], a0, da0, self.vehicle.L2H, self.vehicle.L1H)",
-      _t("test_dynamics.py", "test_stiff_lateral_law_tends_to_the_kinematic_path"), F_IO,
+      _t("test_drivers.py", "test_default_initial_state_rolls_without_slip"), F_IO,
       why="the default initial yaw rate"),
+    # ------------------------------------------------------------------ core: slopes (core/slope.py)
+    M("S1", "core", "core/slope.py", "return g1x, g1y, g1x * ca - g1y * sa, g1x * sa + g1y * ca",
+      "return g1x, g1y, g1x * ca + g1y * sa, -g1x * sa + g1y * ca", SLOPE3D, F_SLOPE,
+      why="gravity turned into the rear frame the wrong way"),
+    M("S2", "core", "core/slope.py", "    d = fall_heading - theta\n", "    d = theta - fall_heading\n",
+      _t("test_slopes.py", "test_grade_cross_round_trip_and_gravity_components") + SLOPE3D, F_SLOPE),
+    M("S3", "core", "core/slope.py", "grade = math.asin(min(1.0, max(-1.0, sx)))", "grade = math.asin(min(1.0, max(-1.0, -sx)))",
+      _t("test_slopes.py", "test_grade_cross_round_trip_and_gravity_components"), F_SLOPE),
+    M("S4", "core", "core/slope.py", "psi = theta + math.atan2(gy, gx)", "psi = theta - math.atan2(gy, gx)",
+      _t("test_slopes.py", "test_grade_cross_round_trip_and_gravity_components"), F_SLOPE),
+    M("S5", "core", "core/slope.py", "return p[P.G] * math.cos(p[P.SLOPE_ANGLE])", "return p[P.G]",
+      _t("test_slopes.py", "test_at_rest_on_a_grade_loads_balance_mg_cos_and_mg_sin"), F_SLOPE,
+      why="the tracks carry all of g on a slope"),
+    # ------------------------------------------------------------------ drivers: hydraulic steering (core/hydraulics.py)
+    M("H1", "drivers", "core/hydraulics.py", "return bx * c + y * s, -bx * s + y * c", "return bx * c - y * s, bx * s + y * c",
+      HYD_GEOM, F_HYD, why="the rear mount turned the wrong way"),
+    M("H2", "drivers", "core/hydraulics.py", "return ap * rr - ar * rl, ar * rr - ap * rl",
+      "return ap * rr - ar * rl, ar * rl - ap * rr", _t("test_hydraulics.py"), F_HYD),
+    M("H3", "drivers", "core/hydraulics.py", "return q / d1, -q / d2", "return q / d1, q / d2", _t("test_hydraulics.py"),
+      F_HYD, why="the largest rate turning right"),
+    M("H4", "drivers", "core/hydraulics.py", "beta / v2 * (q2 + dalpha * d2)", "beta / v2 * (q2 - dalpha * d2)",
+      _t("test_hydraulics.py"), F_HYD, why="the second line's volume change"),
+    M("H5", "drivers", "core/hydraulics.py", "        q1 -= k_relief * (p1 - p_relief)\n",
+      "        q1 += k_relief * (p1 - p_relief)\n", _t("test_hydraulics.py"), F_HYD, why="the relief valve feeds the line"),
+    M("H6", "drivers", "core/hydraulics.py", "return min(1.0, max(-1.0, gain * (alpha_ref - alpha)))",
+      "return min(1.0, max(-1.0, gain * (alpha - alpha_ref)))", _t("test_hydraulics.py"), F_HYD),
+    M("H7", "drivers", "core/hydraulics.py", "return v_dead + ap * er - ar * el, v_dead + ap * el - ar * er",
+      "return v_dead + ap * el - ar * er, v_dead + ap * er - ar * el", _t("test_hydraulics.py"), F_HYD,
+      why="the two lines' volumes swapped"),
+    # ------------------------------------------------------------------ drivers: path following (core/pathfollow.py)
+    M("F1", "drivers", "core/pathfollow.py", "yl = -s * dx + c * dy", "yl = s * dx + c * dy", _t("test_pathfollow.py"),
+      F_PF, why="the lookahead point in the body frame"),
+    M("F2", "drivers", "core/pathfollow.py", "return math.atan(lk) + math.asin(arg)", "return math.atan(lk) - math.asin(arg)",
+      _t("test_pathfollow.py"), F_PF),
+    M("F3", "drivers", "core/pathfollow.py", "e = tx * (py - qy) - ty * (px - qx)", "e = tx * (py - qy) + ty * (px - qx)",
+      _t("test_pathfollow.py"), F_PF, why="the cross-track error"),
+    M("F4", "drivers", "core/pathfollow.py", "return max(minimum, time_ahead * abs(speed))",
+      "return min(minimum, time_ahead * abs(speed))", _t("test_pathfollow.py"), F_PF,
+      why="the lookahead distance never below its minimum"),
+    M("F5", "drivers", "core/pathfollow.py", "k[j] = 2.0 * (ax * by - ay * bx) / den", "k[j] = 2.0 * (ay * bx - ax * by) / den",
+      _t("test_pathfollow.py"), F_PF, why="the sign of a path's curvature"),
+    M("F6", "drivers", "core/pathfollow.py", "hi = min(hint + window, nseg - 1)", "hi = min(hint + window, nseg - 2)",
+      _t("test_pathfollow.py"), F_PF, why="the last segment never searched"),
+    M("F7", "drivers", "core/pathfollow.py", "if ak * v_max * v_max <= a_lat:", "if ak * v_max <= a_lat:",
+      _t("test_pathfollow.py"), F_PF, why="the curvature speed limit"),
+    # ------------------------------------------------------------------ drivers: profiles (model/profiles.py)
+    M("PR1", "drivers", "model/profiles.py", "return self.offset - a, self.offset + a", "return -a, a", PROF, F_PROF,
+      why="a sine's range ignores its offset (the articulation check)"),
+    M("PR2", "drivers", "model/profiles.py", "return float(min(self.values)), float(max(self.values))",
+      "return float(self.values[0]), float(self.values[-1])", PROF, F_PROF, why="a table's range from its ends"),
+    M("PR3", "drivers", "model/profiles.py", 'object.__setattr__(self, "times", (t0, t0 + dur))',
+      'object.__setattr__(self, "times", (t0, dur))', PROF, F_PROF, why="a delayed ramp ends at its duration"),
+    M("PR4", "drivers", "model/profiles.py",
+      "out.append((float(self.times[k]), float(self.values[k]), float(self.values[k + 1])))",
+      "out.append((float(self.times[k]), float(self.values[k + 1]), float(self.values[k])))", PROF + _t("test_path.py"),
+      F_PROF, why="a jump's before and after swapped"),
+    # ------------------------------------------------------------------ analysis: kinematic paths, steady turning
+    M("A1", "analysis", "analysis/path.py", "    th2 = th1 - alpha\n", "    th2 = th1 + alpha\n", _t("test_path.py"), F_PATH),
+    M("A2", "analysis", "analysis/path.py", "state[2] += swing(before, after)", "state[2] -= swing(before, after)",
+      _t("test_path.py"), F_PATH, why="the heading swing of a steering jump"),
+    M("A3", "analysis", "analysis/path.py", "R2 = ck.turning_radius(np.abs(v2x), w2)", "R2 = ck.turning_radius(np.abs(v2x), w1)",
+      _t("test_path.py"), F_PATH),
+    M("A4", "analysis", "analysis/path.py", "quad(lambda a: L2H / (L1H * np.cos(a) + L2H)",
+      "quad(lambda a: L1H / (L1H * np.cos(a) + L2H)", _t("test_path.py"), F_PATH),
+    M("A5", "analysis", "analysis/steady.py", "line = (speed - w * half, speed + w * half, v2x - w * half, v2x + w * half)",
+      "line = (speed + w * half, speed - w * half, v2x - w * half, v2x + w * half)", STEADY, F_STEADY,
+      why="front track-line speeds left/right"),
+    M("A6", "analysis", "analysis/steady.py", "D1=ratio(-v1y, w) if w else 0.0", "D1=ratio(v1y, w) if w else 0.0", STEADY,
+      F_STEADY, why="the steady ICR offset"),
+    M("A7", "analysis", "analysis/steady.py", "beta2=math.atan2(v2y, v2x)", "beta2=math.atan2(v1y, v2x)", STEADY, F_STEADY),
+    # ------------------------------------------------------------------ input checks, batches
+    M("V1", "io", "_validate.py", "(gt is not None and not x > gt)", "(gt is not None and not x >= gt)",
+      _t("test_bad_inputs.py", "test_fuzzed_vehicle_fields"), F_VAL, why="a strict bound admits its limit"),
+    M("B1", "io", "sim/batch.py", "key = tuple(values.items())", "key = ()", _t("test_batch.py"), F_BATCH,
+      why="every run reuses the first run's model"),
 ]
 
 
@@ -549,6 +646,9 @@ def read_log(path: Path | None) -> dict[str, dict]:
 
 def report(records: list[dict]) -> None:
     print()
+    equiv = [m for m in MUTATIONS if m.equivalent]
+    for m in equiv:
+        print(f"equivalent {m.id}: {m.equivalent}")
     for area in sorted({r["area"] for r in records}):
         sub = [r for r in records if r["area"] == area]
         k = sum(r["status"] != "survived" for r in sub)
@@ -557,7 +657,7 @@ def report(records: list[dict]) -> None:
     det = len(records) - counts["survived"]
     print(f"score: {det}/{len(records)} = {100 * det / max(1, len(records)):.1f} % "
           f"(killed {counts['killed']}, timeout {counts['timeout']}, error {counts['error']}, "
-          f"survived {counts['survived']})")
+          f"survived {counts['survived']}; {len(equiv)} equivalent mutations not run)")
     surv = [r["id"] for r in records if r["status"] == "survived"]
     if surv:
         print("survived: " + ", ".join(surv))
@@ -574,6 +674,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--verbose", action="store_true", help="print pytest's output of survivors and errors")
     ap.add_argument("--log", type=Path, help="append every result to this file (JSON lines)")
     ap.add_argument("--resume", action="store_true", help="skip the mutations already in --log")
+    ap.add_argument("--retry", action="store_true", help="with --resume: run again those that survived or timed out")
     ap.add_argument("--report", type=Path, metavar="LOG", help="print the score of a log and stop")
     ap.add_argument("--first-stage-only", action="store_true", help="no second stage for survivors")
     args = ap.parse_args(argv)
@@ -582,7 +683,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.report:
         recs = read_log(args.report)
         keys = {m.key(): m for m in MUTATIONS}
-        current = [r for k, r in recs.items() if k in keys]
+        current = [r for k, r in recs.items() if k in keys and not keys[k].equivalent]
         stale = len(recs) - len(current)
         print(f"{len(current)} of {len(MUTATIONS)} current mutations in the log" + (f" ({stale} stale)" if stale else ""))
         report(current)
@@ -592,11 +693,15 @@ def main(argv: list[str] | None = None) -> int:
         raise SystemExit(f"unknown mutation ids: {sorted(set(args.ids) - {m.id for m in MUTATIONS})}")
     if args.list:
         for m in todo:
-            print(f"{m.id:4} {m.area:8} {'jit' if m.jit else 'nojit':6} {m.describe()}")
+            kind = "equiv" if m.equivalent else "jit" if m.jit else "nojit"
+            print(f"{m.id:4} {m.area:8} {kind:6} {m.describe()}")
         areas = sorted({m.area for m in MUTATIONS})
         print(f"{len(MUTATIONS)} mutations: " + ", ".join(f"{a} {sum(m.area == a for m in MUTATIONS)}" for a in areas))
         return 0
+    todo = [m for m in todo if not m.equivalent]
     done = read_log(args.log) if args.resume else {}
+    if args.retry:
+        done = {k: r for k, r in done.items() if r["status"] not in ("survived", "timeout")}
     records = [done[m.key()] for m in todo if m.key() in done]
     todo = [m for m in todo if m.key() not in done]
     if records:
