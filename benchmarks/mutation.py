@@ -149,8 +149,10 @@ RADIUS = _t("test_outputs.py", "test_turning_radius_is_speed_over_course_rate")
 SLOPE3D = _t("test_slopes.py", "test_loads_balance_in_three_dimensions_at_random_states_on_a_slope")
 HYD_GEOM = _t("test_hydraulics.py", "test_length_and_arm_by_law_of_cosines_and_heron")
 PROF = _t("test_profiles.py")
-STEADY = _t("test_steady.py", "test_steady_state_stays_steady_under_constant_inputs", "test_mirror_symmetry",
+STEADY = _t("test_steady.py", "test_steady_kinematic_outputs_mean_what_they_say",
+            "test_steady_state_stays_steady_under_constant_inputs", "test_mirror_symmetry",
             "test_skid_turn_hits_its_radius_and_costs_more_power")
+LOADS = _t("test_load_transfer.py", "test_wheel_loads_and_track_pressures_carry_the_weight_and_the_moments")
 SLIP = _t("test_outputs.py", "test_icr_offset_and_track_slip_angles_mean_what_they_say")
 
 
@@ -548,9 +550,21 @@ MUTATIONS: list[Mutation] = [
     M("A6", "analysis", "analysis/steady.py", "D1=ratio(-v1y, w) if w else 0.0", "D1=ratio(v1y, w) if w else 0.0", STEADY,
       F_STEADY, why="the steady ICR offset"),
     M("A7", "analysis", "analysis/steady.py", "beta2=math.atan2(v2y, v2x)", "beta2=math.atan2(v1y, v2x)", STEADY, F_STEADY),
+    M("A8", "analysis", "analysis/loads.py", "out[j] = (p0 + p1 * u.contact_length / 2, p0 - p1 * u.contact_length / 2)",
+      "out[j] = (p0 - p1 * u.contact_length / 2, p0 + p1 * u.contact_length / 2)", LOADS, F_GROUND,
+      why="track-end pressures front/rear swapped"),
+    M("A9", "analysis", "analysis/loads.py", "    for j, side in enumerate((1.0, -1.0)):\n        for k in range(n):",
+      "    for j, side in enumerate((-1.0, 1.0)):\n        for k in range(n):", LOADS, F_GROUND,
+      why="road-wheel load rows right for left"),
+    M("A10", "analysis", "analysis/loads.py", "u = vehicle.front if unit == 0 else vehicle.rear\n    out = np.empty((2, 2))",
+      "u = vehicle.front\n    out = np.empty((2, 2))", LOADS, F_GROUND, why="the rear unit's pressures from the front unit"),
+    M("A11", "analysis", "analysis/linearize.py", "B[:, j] = _f(p, xc, uj, mode).imag / h",
+      "B[:, j] = _f(p, xj, uj, mode).imag / h", _t("test_linearize.py", "test_input_jacobian_is_exact"),
+      ("tests/test_linearize.py",), why="the input Jacobian taken at the last perturbed state"),
     # ------------------------------------------------------------------ input checks, batches
     M("V1", "io", "_validate.py", "(gt is not None and not x > gt)", "(gt is not None and not x >= gt)",
-      _t("test_bad_inputs.py", "test_fuzzed_vehicle_fields"), F_VAL, why="a strict bound admits its limit"),
+      _t("test_bad_inputs.py", "test_malformed_file_is_one_clear_line[scenario-ramp-zero-duration]"), F_VAL,
+      why="a strict bound admits its limit"),
     M("B1", "io", "sim/batch.py", "key = tuple(values.items())", "key = ()", _t("test_batch.py"), F_BATCH,
       why="every run reuses the first run's model"),
 ]

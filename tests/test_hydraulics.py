@@ -141,6 +141,32 @@ def test_servo_and_valve_flows():
 
 
 # ---------------------------------------------------------------- compressible oil in a loop
+@pytest.mark.parametrize("geom", GEOMS)
+def test_trapped_oil_line_volumes_and_pressure_rates(geom):
+    """Line 1 is the right cylinder's piston chamber plus the left one's rod chamber, line 2 the other
+    two (the circuit of the module docstring). Volumes from the law-of-cosines lengths, their alpha
+    rates from its exact derivative; with the valve closed the oil in each line is trapped, so its
+    mass is conserved: dp_i/dt = -beta / V_i dV_i/dt; an inflow q_i adds beta q_i / V_i."""
+    v_dead, beta, rate = 2e-4, 1.2e9, 0.3
+    l0_left, l0_right = _law_of_cosines(geom, 0.0, 1.0)[0], _law_of_cosines(geom, 0.0, -1.0)[0]
+    for a in ALPHAS:
+        l_left, dl_left, _, _ = _law_of_cosines(geom, a, 1.0)
+        l_right, dl_right, _, _ = _law_of_cosines(geom, a, -1.0)
+        v1 = v_dead + AP * (l_right - l0_right) - AR * (l_left - l0_left)
+        v2 = v_dead + AP * (l_left - l0_left) - AR * (l_right - l0_right)
+        assert hy.line_volumes(*geom, AP, AR, a, v_dead) == pytest.approx((v1, v2), rel=1e-12)
+        dv1 = (AP * dl_right - AR * dl_left) * rate
+        dv2 = (AP * dl_left - AR * dl_right) * rate
+        assert hy.pressure_rates(*geom, AP, AR, a, rate, 0.0, 0.0, beta, v_dead) == pytest.approx(
+            (-beta / v1 * dv1, -beta / v2 * dv2), rel=1e-9)
+        q1, q2 = 3e-4, -1e-4
+        assert hy.pressure_rates(*geom, AP, AR, a, rate, q1, q2, beta, v_dead) == pytest.approx(
+            (beta / v1 * (q1 - dv1), beta / v2 * (q2 - dv2)), rel=1e-9)
+    # turning left the two lines change in opposite directions (line 1 fills, line 2 empties)
+    assert hy.pressure_rates(*geom, AP, AR, 0.0, rate, 0.0, 0.0, beta, v_dead)[0] < 0.0 < \
+        hy.pressure_rates(*geom, AP, AR, 0.0, rate, 0.0, 0.0, beta, v_dead)[1]
+
+
 J_JOINT = 200.0  # kg m^2, the joint as a rotary inertia
 C_LOAD = 1.9e4  # N m s/rad, viscous load: damping ratio about 0.3 against the oil spring
 

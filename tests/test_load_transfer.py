@@ -200,3 +200,33 @@ def test_per_track_columns_left_and_right(kind, method):
                     left_load = load
                 else:
                     assert load > left_load + 1.0, (k, i)  # the outer (right) track is the loaded one
+
+
+# ---------------------------------------------------------------- the load tables of atvsim.analysis.loads
+
+
+@pytest.mark.parametrize("unit", [0, 1], ids=["front", "rear"])
+def test_wheel_loads_and_track_pressures_carry_the_weight_and_the_moments(unit):
+    """`wheel_loads` (firm: rows left, right; column 0 the front wheel) and `track_pressures` (soft:
+    [side, end], end 0 the front end of a linear pressure) against the three resultants written out
+    here: the loads carry m g, the left-minus-right difference times B/2 is the roll moment Mx, the
+    first moment about the unit's centre (x forward, wheels evenly spaced over L) is My. The two
+    units differ in mass, length and wheel count (VEH)."""
+    from atvsim.analysis.loads import track_pressures, wheel_loads
+
+    u = VEH.front if unit == 0 else VEH.rear
+    m, L, n, hb = u.mass, u.contact_length, u.road_wheels, VEH.gauge / 2
+    Mx, My = 35.0, -22.0
+    N = wheel_loads(VEH, G, unit, Mx, My)
+    x = np.linspace(L / 2, -L / 2, n)  # front to rear
+    assert N.shape == (2, n)
+    assert N.sum() == pytest.approx(m * G, rel=1e-13)
+    assert hb * (N[0].sum() - N[1].sum()) == pytest.approx(Mx, rel=1e-12)
+    assert (N * x).sum() == pytest.approx(My, rel=1e-12)
+    p = track_pressures(VEH, G, unit, Mx, My)
+    # a linear pressure with end values pf (x = L/2), pr (x = -L/2): resultant (pf + pr) L / 2,
+    # first moment (pf - pr) L^2 / 12
+    res = (p[:, 0] + p[:, 1]) * L / 2
+    assert res.sum() == pytest.approx(m * G, rel=1e-13)
+    assert hb * (res[0] - res[1]) == pytest.approx(Mx, rel=1e-12)
+    assert ((p[:, 0] - p[:, 1]) * L**2 / 12).sum() == pytest.approx(My, rel=1e-12)

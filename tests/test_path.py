@@ -89,6 +89,27 @@ def test_step_is_the_limit_of_fast_ramps():
     assert step.y1[-1] == pytest.approx(ramp.y1[-1], abs=1e-3)
 
 
+def test_rear_outputs_of_a_changing_articulation_by_hand():
+    """While alpha changes (a ramp), eq. (8) gives the front yaw rate
+    w1 = (v sin(alpha) + dalpha L2H) / (L1H cos(alpha) + L2H); the rear unit yaws at w1 - dalpha, and
+    by rigid-body transport from the front CG (joint at -L1H, rear frame turned by -alpha) the rear
+    CG moves forward at v cos(alpha) + w1 L1H sin(alpha); R2 is that speed over |w2|."""
+    L1H, L2H = VEH.L1H, VEH.L2H
+    res = simulate_path(VEH, Ramp(start=0.1, stop=0.7, duration=4.0), 1.2, 4.0, dt=0.5)
+    a, da, v = res.inputs[:, 0], res.inputs[:, 1], res.inputs[:, 2]
+    inside = (res.time > 0.0) & (res.time < 4.0)
+    assert np.all(da[inside] == pytest.approx(0.15))
+    w1 = (v * np.sin(a) + da * L2H) / (L1H * np.cos(a) + L2H)
+    w2 = w1 - da
+    v2 = v * np.cos(a) + w1 * L1H * np.sin(a)
+    assert res["yaw_rate1"] == pytest.approx(w1, rel=1e-12)
+    assert res["yaw_rate2"] == pytest.approx(w2, rel=1e-12)
+    assert res["v2"] == pytest.approx(v2, rel=1e-12)
+    assert res["R2"][inside] == pytest.approx(v2[inside] / np.abs(w2[inside]), rel=1e-12)
+    assert np.max(np.abs(w2 - w1)[inside]) > 0.1  # the two units yaw differently here
+    assert res["theta2"] == pytest.approx(res["theta1"] - a, abs=1e-15)
+
+
 def test_speed_profile_and_outputs(tmp_path):
     res = simulate_path(VEH, 0.3, Ramp(start=0.0, stop=2.0, duration=4.0), 6.0, dt=0.25)
     assert res.v1[0] == 0.0 and res.v1[-1] == 2.0

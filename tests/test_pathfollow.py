@@ -173,6 +173,36 @@ def _follow(path, x0, y0, th0, L1H, L2H, v=2.0, t_end=40.0, dt=0.01, tau=0.3, al
     return np.array(ts), np.array(es), np.array(als)
 
 
+@pytest.mark.parametrize(("speed", "lookahead"), [(0.5, 2.0), (4.0, 6.0)], ids=["slow-minimum", "fast-time-ahead"])
+def test_pure_pursuit_command_on_a_straight_line_by_hand(speed, lookahead):
+    """Lookahead L_d = max(L_min, T_L |v|) with L_min = 2 m, T_L = 1.5 s (docs/slopes-hydraulics.md):
+    2 m at 0.5 m/s, 6 m at 4 m/s. The front CG 0.4 m left of the x axis, heading 0.1 rad: the
+    lookahead point is (10 + L_d, 0), in the body frame (x_L, y_L) by a rotation by -0.1 rad, the
+    pursuit circle has curvature 2 y_L / (x_L^2 + y_L^2), and the command is the alpha whose steady
+    no-slip radius R1(alpha) = (L1H cos(alpha) + L2H) / sin(alpha) (theory) is that circle's."""
+    L1H, L2H = 1.2, 2.0
+    path = ReferencePath.from_segments([Straight(100.0)], spacing=1.0)
+    px, py, th = 10.0, 0.4, 0.1
+    a, _, e, he, s_proj = pf.pure_pursuit(*_arrays(path), px, py, th, speed, 0, 200, 2.0, 1.5, L1H, L2H, 1.0)
+    dx, dy = 10.0 + lookahead - px, 0.0 - py
+    xl, yl = math.cos(th) * dx + math.sin(th) * dy, -math.sin(th) * dx + math.cos(th) * dy
+    kappa = 2 * yl / (xl**2 + yl**2)
+    assert kappa < 0 and a < 0  # left of the path: turn right
+    assert (L1H * math.cos(a) + L2H) / math.sin(a) == pytest.approx(1 / kappa, rel=1e-12)
+    assert (e, he, s_proj) == pytest.approx((0.4, 0.1, 10.0), abs=1e-12)
+
+
+def test_curvature_speed_limits_the_lateral_acceleration():
+    """v = min(v_max, sqrt(a_lat / |kappa|)): where the limit binds, v^2 |kappa| is a_lat (the lateral
+    acceleration on a circle of radius 1/|kappa|); on gentle curves and straights it is v_max."""
+    v_max, a_lat = 3.0, 1.5
+    for kappa in (0.5, -0.5, 0.2, 1.0 / 6.0):  # binds: v_max^2 |kappa| = 4.5, 1.8, 1.5 >= a_lat
+        v = pf.curvature_speed(kappa, v_max, a_lat)
+        assert v <= v_max and v * v * abs(kappa) == pytest.approx(a_lat, rel=1e-14)
+    for kappa in (0.0, 0.1, -0.1):
+        assert pf.curvature_speed(kappa, v_max, a_lat) == v_max
+
+
 def test_pure_pursuit_settles_on_a_circle_above_the_minimum_radius():
     """R = 15 m, above the minimum front radius R1(0.6 rad) = 5.8 m (L1H = L2H = 1.8 m), starting
     1 m outside: the cross-track error settles below 0.1 mm and alpha at the circle's articulation."""

@@ -24,6 +24,18 @@ def test_step_is_right_continuous_jump():
     assert s.jumps() == [(2.0, 0.1, 0.3)]
 
 
+@pytest.mark.parametrize("profile", [
+    Table(times=(0.0, 1.0, 2.0, 3.0), values=(0.2, -0.5, 0.9, 0.1)),  # extremes inside, not at the ends
+    Ramp(start=0.5, stop=-0.3, duration=2.0, t0=1.0),
+    Step(time=1.0, before=0.4, after=-0.2),
+    Constant(level=-0.7),
+], ids=["table", "ramp", "step", "constant"])
+def test_bounds_are_the_extremes_of_the_values(profile):
+    """`bounds()` (what the articulation-range checks use) against the values sampled every 1 ms."""
+    v = profile.value(np.linspace(0.0, 5.0, 5001))
+    assert profile.bounds() == pytest.approx((v.min(), v.max()), abs=1e-15)
+
+
 def test_sine_derivatives_by_differences():
     s = Sine(amplitude=0.2, period=4.0, offset=0.1, phase=0.3)
     t = np.linspace(0, 8, 17)

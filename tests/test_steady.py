@@ -48,6 +48,29 @@ def test_steady_state_stays_steady_under_constant_inputs(terrain):
 
 
 @pytest.mark.parametrize("terrain", GROUNDS, ids=["firm", "soft"])
+def test_steady_kinematic_outputs_mean_what_they_say(terrain):
+    """The reported sideslip angles, ICR offsets, radii and track slip angles from the solved front
+    velocity (speed, v1y, w) by rigid-body transport, written out here: the joint moves at
+    (speed, v1y - w L1H) in the front frame; the rear frame is turned by -alpha, so the rear CG moves
+    at (c vjx - s vjy, s vjx + c vjy - w L2H) (alpha constant: both units yaw at w); the track line
+    at y = +-B/2 moves at (vx - w y, vy)."""
+    st = steady_turn(VEH, terrain, 0.5, 1.5)
+    assert st.converged
+    a, w, vx1, vy1 = st.alpha, st.yaw_rate, st.speed, st.v1y
+    vjx, vjy = vx1, vy1 - w * VEH.L1H
+    vx2 = math.cos(a) * vjx - math.sin(a) * vjy
+    vy2 = math.sin(a) * vjx + math.cos(a) * vjy - w * VEH.L2H
+    assert abs(vy1) > 1e-3 and abs(vy2) > 1e-3 and abs(vy1 - vy2) > 1e-3  # both units slip, differently
+    assert (st.beta1, st.beta2) == pytest.approx((math.atan2(vy1, vx1), math.atan2(vy2, vx2)), abs=1e-12)
+    assert (st.D1, st.D2) == pytest.approx((-vy1 / w, -vy2 / w), rel=1e-12)
+    assert (st.R1, st.R2) == pytest.approx((math.hypot(vx1, vy1) / abs(w), math.hypot(vx2, vy2) / abs(w)), rel=1e-12)
+    hb = VEH.B / 2
+    slip = (math.atan2(vy1, vx1 - w * hb), math.atan2(vy1, vx1 + w * hb), math.atan2(vy2, vx2 - w * hb),
+            math.atan2(vy2, vx2 + w * hb))
+    assert st.slip_angles == pytest.approx(slip, abs=1e-12)
+
+
+@pytest.mark.parametrize("terrain", GROUNDS, ids=["firm", "soft"])
 def test_speed_hold_simulation_settles_on_the_steady_state(terrain):
     alpha, speed = 0.35, 1.0
     st = steady_turn(VEH, terrain, alpha, speed)
