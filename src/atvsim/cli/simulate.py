@@ -9,7 +9,7 @@ from typing import Any
 from ..errors import ConfigError
 from ..sim.assembly import FORMULATIONS
 from ..sim.options import METHODS
-from ._common import Progress
+from ._common import Progress, one_line, wrote
 
 
 def register(sub: Any) -> None:
@@ -18,14 +18,19 @@ def register(sub: Any) -> None:
                         description="Simulate the dynamics described by a scenario TOML file (see examples/). "
                         "Writes every time series as CSV or Parquet; events such as lift-off are reported.")
     sm.add_argument("scenario", help="scenario TOML file")
-    sm.add_argument("--out", help="CSV or Parquet file (default: [output] csv of the scenario)")
-    sm.add_argument("--plot", help="PNG file with path, speeds, alpha/M and load margin")
+    sm.add_argument("--out", help="CSV or Parquet file (default: [output] csv of the scenario, in its folder)")
+    sm.add_argument("--plot", help="PNG file with path, speeds, alpha/M and load margin (default: [output] plot, "
+                    "next to --out if given, else in the scenario's folder)")
     sm.add_argument("--method", choices=tuple(METHODS),
                     help="override the scenario's method (compiled: "
                     + ", ".join(m for m, i in METHODS.items() if i.backend == "compiled")
                     + "; solve_ivp: " + ", ".join(m for m, i in METHODS.items() if i.backend == "scipy") + ")")
     sm.add_argument("--formulation", choices=FORMULATIONS,
                     help="override the scenario's formulation (paper: (26)-(33) as printed; see docs/theory.md)")
+    sm.add_argument("--animate", metavar="FILE", help="GIF or MP4 animation of the run (MP4 through imageio-ffmpeg)")
+    sm.add_argument("--fps", type=float, default=15.0, help="frames per second of the animation (default 15)")
+    sm.add_argument("--speedup", type=float,
+                    help="simulated seconds per second of animation (default: 1, or more to fit 150 frames)")
     sm.add_argument("--force", action="store_true", help="overwrite existing outputs")
     sm.set_defaults(func=cmd_simulate)
 
@@ -36,15 +41,22 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from ..sim.scenario import load_scenario
 
     sc = load_scenario(args.scenario)
-    out = args.out or sc.csv
-    plot = args.plot or sc.plot
+    out, plot = sc.output_paths(args.out, args.plot)
     if out is None:
         raise ConfigError(f"{args.scenario}: no output; give --out FILE.csv (or .parquet) or [output] csv = ...")
-    if str(out).lower().rsplit(".", 1)[-1] not in ("csv", "parquet", "pq"):
+    if out.suffix.lower() not in (".csv", ".parquet", ".pq"):
         raise ConfigError(f"--out {str(out)!r}: unknown format; use .csv or .parquet")
+    if plot is not None and plot.suffix.lower() != ".png":
+        raise ConfigError(f"--plot {str(plot)!r}: expected a .png file")
+    if plot is not None and plot.resolve() == out.resolve():
+        raise ConfigError(f"--plot {str(plot)!r}: the same file as the table output")
     check_writable(out, force=args.force)
-    if plot:
+    if plot is not None:
         check_writable(plot, force=args.force)
+    if args.animate:
+        if str(args.animate).lower().rsplit(".", 1)[-1] not in ("gif", "mp4"):
+            raise ConfigError(f"--animate {str(args.animate)!r}: unknown format; use .gif or .mp4")
+        check_writable(args.animate, force=args.force)
     overrides = {}
     if args.method:
         overrides["method"] = args.method
@@ -53,12 +65,16 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     with Progress(sc.t_end) as bar:
         res = sc.run(progress=bar, **overrides)
     res.save(out, force=args.force)
-    print(f"wrote {out} ({res.time.size} rows, t = 0..{res.time[-1]:g} s): {res.message}", file=sys.stderr)
+    wrote(out, f"{res.time.size} rows, t = 0..{res.time[-1]:g} s: {res.message}")
     for ev in res.events:
-        print(f"event: {ev.message}", file=sys.stderr)
-    if plot:
+        print(one_line(f"event: {ev.message}"), file=sys.stderr)
+    if plot is not None:
         _save_sim_plot(res, str(plot), args.force)
-        print(f"wrote {plot}", file=sys.stderr)
+        wrote(plot)
+    if args.animate:
+        info = res.animate(args.animate, fps=args.fps, speedup=args.speedup, force=args.force)
+        print(f"wrote {info.path} ({info.frames} frames, {info.size[0]}x{info.size[1]}, {info.fps:g} fps, "
+              f"{info.speedup:.3g}x speed)", file=sys.stderr)
     return 0
 
 

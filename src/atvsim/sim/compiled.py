@@ -58,8 +58,12 @@ def step_settings(options: SolverOptions) -> tuple[float, float, int, bool]:
 
 def run(p: np.ndarray, c: np.ndarray, x0: np.ndarray, t_end: float, t_out: np.ndarray, breaks: np.ndarray,
         method: str, rtol: float, atol: float, h: float, max_step: float, max_steps: int,
-        fixed_step: bool = False, max_events: int = 64) -> dict[str, Any]:
-    """One compiled integration; returns the raw arrays (``y``, ``x_final``, ``events``, ``info``)."""
+        fixed_step: bool = False, max_events: int = 64, summaries: bool = True) -> dict[str, Any]:
+    """One compiled integration; returns the raw arrays (``y``, ``x_final``, ``events``, ``info``).
+
+    The state size is ``x0``'s; events are in time order (at most ``max_events`` kept). With
+    ``summaries=False`` the run summaries in ``info`` are NaN and each step is cheaper.
+    """
     x0 = np.asarray(x0, dtype=float)
     y = np.zeros((t_out.size, x0.shape[0]))
     xf = np.zeros(x0.shape[0])
@@ -67,9 +71,24 @@ def run(p: np.ndarray, c: np.ndarray, x0: np.ndarray, t_end: float, t_out: np.nd
     info = np.zeros(ci.INFO_SIZE)
     ci.integrate(p, c, np.asarray(x0, dtype=float), 0.0, float(t_end), t_out, breaks, METHODS[method].code,
                  rtol, atol, h, max_step if math.isfinite(max_step) else 1e300, int(max_steps), bool(fixed_step),
-                 y, xf, ev, info)
+                 y, xf, ev, info, summaries=summaries)
     n = int(info[ci.INFO_N_OUT])
     return {"y": y[:n], "x_final": xf, "events": ev[: int(info[ci.INFO_N_EVENTS])], "info": info}
+
+
+def input_cause(model: Model, t: float, x: np.ndarray) -> str | None:
+    """The non-finite inputs at (t, x), named, if any (the cause of a failure that the core saw as singular)."""
+    from ..errors import SimulationError
+
+    try:
+        with np.errstate(all="ignore"):
+            model.solve(t, x)
+    except SimulationError as exc:
+        msg = str(exc)
+        return msg if msg.startswith("non-finite input") else None
+    except Exception:  # noqa: BLE001 - only a diagnosis; the failure is reported anyway
+        return None
+    return None
 
 
 def event_records(model: Model, ev_rows: np.ndarray) -> list[EventRecord]:
@@ -90,7 +109,7 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, opti
     check_model(model, options.method)
     h, max_step, max_steps, fixed = step_settings(options)
     raw = run(model.params, model.controls, x0, t_end, t_out, np.asarray(model.breakpoints), options.method,
-              options.rtol, options.atol, h, max_step, max_steps, fixed, options.max_events)
+              options.rtol, options.atol, h, max_step, max_steps, fixed, options.max_events, summaries=False)
     info = raw["info"]
     records = event_records(model, raw["events"])
     t_all = t_out[: raw["y"].shape[0]]
@@ -104,6 +123,9 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, opti
         message = next((r.message for r in records if r.terminal and r.time == t_reach), "event")
     elif status == "failed":
         message = f"{failure_message(options.method, info)} (state {named_state(raw['x_final'])})"
+        cause = input_cause(model, t_reach, raw["x_final"])
+        if cause:  # a non-finite input, not the dynamics, is to blame
+            message = f"solver {options.method!r} failed at t = {t_reach:.6g} s: {cause}"
     if progress is not None:
         progress(t_reach)
     return RawRun(t=t_all, Y=Y, status=status, message=message, events=records, nfev=int(info[ci.INFO_NFEV]),
