@@ -153,6 +153,7 @@ STEADY = _t("test_steady.py", "test_steady_kinematic_outputs_mean_what_they_say"
             "test_steady_state_stays_steady_under_constant_inputs", "test_mirror_symmetry",
             "test_skid_turn_hits_its_radius_and_costs_more_power")
 LOADS = _t("test_load_transfer.py", "test_wheel_loads_and_track_pressures_carry_the_weight_and_the_moments")
+MODES = _t("test_steering_modes.py")
 SLIP = _t("test_outputs.py", "test_icr_offset_and_track_slip_angles_mean_what_they_say")
 
 
@@ -460,7 +461,7 @@ MUTATIONS: list[Mutation] = [
     M("O4", "io", "sim/results.py", 'float_format="%.10g"', 'float_format="%.5g"',
       _t("test_outputs.py", "test_files_hold_the_numbers"), F_IO),
     M("O5", "io", "io.py", "    p = check_writable(path, force=force)\n", "    p = check_writable(path)\n",
-      _t("test_cli.py", "test_path_writes_csv_and_plot") + _t("test_vehicle.py", "test_toml_round_trip"), F_IO,
+      _t("test_outputs.py", "test_an_existing_output_is_refused_before_any_work"), F_IO,
       why="an existing output overwritten without force"),
     M("O6", "io", "model/vehicle.py", r""".replace('"', '\\"') + '"'""", """ + '"'""",
       _t("test_vehicle.py", "test_toml_round_trip"), F_IO),
@@ -509,6 +510,25 @@ MUTATIONS: list[Mutation] = [
     M("H7", "drivers", "core/hydraulics.py", "return v_dead + ap * er - ar * el, v_dead + ap * el - ar * er",
       "return v_dead + ap * el - ar * er, v_dead + ap * er - ar * el", _t("test_hydraulics.py"), F_HYD,
       why="the two lines' volumes swapped"),
+    # ------------------------------------------------------------------ drivers: the steering modes' law (core/artsteer.py)
+    M("AS1", "drivers", "core/artsteer.py", "return xe[k] * ps * d1 - xe[k + 1] * ps * d2",
+      "return xe[k] * ps * d1 + xe[k + 1] * ps * d2", MODES, F_HYD, jit=True,
+      why="line 2's pressure turns the vehicle left"),
+    M("AS2", "drivers", "core/artsteer.py", "u = min(u, k * (amax - alpha))", "u = min(u, k * (amax + alpha))", MODES,
+      F_HYD, jit=True, why="the stroke-end cushion on the wrong side"),
+    M("AS3", "drivers", "core/artsteer.py", "p2 = -moment / d2 if moment < 0.0 else 0.0",
+      "p2 = moment / d2 if moment < 0.0 else 0.0", MODES, F_HYD, jit=True,
+      why="the incompressible model reports a negative line-2 pressure"),
+    M("AS4", "drivers", "core/artsteer.py", "return p1, p2, xe[S.DALPHA] * d1, -xe[S.DALPHA] * d2",
+      "return p1, p2, xe[S.DALPHA] * d1, xe[S.DALPHA] * d2", MODES, F_HYD, jit=True,
+      why="the incompressible line-2 flow"),
+    M("AS5", "drivers", "core/artsteer.py", "vt = vx * math.cos(ph) + vy * math.sin(ph)",
+      "vt = vx * math.cos(ph) - vy * math.sin(ph)", MODES, F_PF, jit=True,
+      why="the path-following arc-length estimate runs at the wrong speed"),
+    M("AS6", "drivers", "core/artsteer.py", "cap = min(pf.value_at(s, vl, sp), pf.value_at(s, vl, sp + c[PF_PREVIEW]))",
+      "cap = pf.value_at(s, vl, sp)", MODES, F_PF, jit=True, why="the speed cap without its preview"),
+    M("AS7", "drivers", "core/artsteer.py", "    out[o + 3] = fl\n    out[o + 4] = fr\n",
+      "    out[o + 3] = fr\n    out[o + 4] = fl\n", MODES, F_HYD, jit=True, why="cylinder force outputs left/right"),
     # ------------------------------------------------------------------ drivers: path following (core/pathfollow.py)
     M("F1", "drivers", "core/pathfollow.py", "yl = -s * dx + c * dy", "yl = s * dx + c * dy", _t("test_pathfollow.py"),
       F_PF, why="the lookahead point in the body frame"),
@@ -559,12 +579,12 @@ MUTATIONS: list[Mutation] = [
     M("A10", "analysis", "analysis/loads.py", "u = vehicle.front if unit == 0 else vehicle.rear\n    out = np.empty((2, 2))",
       "u = vehicle.front\n    out = np.empty((2, 2))", LOADS, F_GROUND, why="the rear unit's pressures from the front unit"),
     M("A11", "analysis", "analysis/linearize.py", "B[:, j] = _f(p, xc, uj, mode).imag / h",
-      "B[:, j] = _f(p, xj, uj, mode).imag / h", _t("test_linearize.py", "test_input_jacobian_is_exact"),
+      "B[:, j] = _f(p, xj, uj, mode).imag / h", _t("test_linearize.py", "test_plant_jacobian_of_linearize_core_is_the_open_loop_model"),
       ("tests/test_linearize.py",), why="the input Jacobian taken at the last perturbed state",
       equivalent="the last perturbed state is the speed-error integral, which the dynamics (core.dynamics.rhs) "
                  "never read: with the inputs given its imaginary part changes nothing, bit for bit"),
     M("A12", "analysis", "analysis/linearize.py", "            uj[j] += 1j * h\n", "            uj[j] += h\n",
-      _t("test_linearize.py", "test_input_jacobian_is_exact"), ("tests/test_linearize.py",),
+      _t("test_linearize.py", "test_plant_jacobian_of_linearize_core_is_the_open_loop_model"), ("tests/test_linearize.py",),
       why="a real step in the complex-step input Jacobian"),
     # ------------------------------------------------------------------ input checks, batches
     M("V1", "io", "_validate.py", "(gt is not None and not x > gt)", "(gt is not None and not x >= gt)",

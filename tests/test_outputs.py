@@ -114,3 +114,17 @@ def test_load_margin_is_the_smallest_load_over_its_mean(kind, steer):
         worst = np.minimum(worst, np.min([res[c] for c in cols], axis=0) / mean)
     assert res["load_margin"] == pytest.approx(worst, rel=1e-9, abs=1e-12)
     assert np.ptp(res["load_margin"]) > 0.05  # the loads move
+
+
+def test_an_existing_output_is_refused_before_any_work(tmp_path):
+    """Documented in atvsim.io.check_writable: without force an existing file is refused before any
+    work is done: the writer is never called, the old file stays, no temporary file is left."""
+    from atvsim.errors import OutputExistsError
+    from atvsim.io import atomic_write
+
+    target = tmp_path / "r.csv"
+    target.write_text("old\n")
+    calls = []
+    with pytest.raises(OutputExistsError, match="exists and is kept"):
+        atomic_write(target, lambda fh: calls.append(fh.write(b"new\n")), force=False)
+    assert calls == [] and target.read_text() == "old\n" and list(tmp_path.iterdir()) == [target]
