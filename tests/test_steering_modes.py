@@ -88,6 +88,13 @@ def test_hydraulic_moment_equals_the_moment_the_prescribed_mode_needs():
     d = np.array([CYL.displacements(a) for a in alpha])
     assert m_hyd == pytest.approx(res["p1"] * d[:, 0] - res["p2"] * d[:, 1], rel=1e-9, abs=1e-6 * scale)
     assert res["hydraulic_power"] == pytest.approx(res["p1"] * res["q1"] + res["p2"] * res["q2"], rel=1e-12)
+    # line 1 feeds the right cylinder's piston side and the left one's rod side (module docstring of
+    # atvsim.core.hydraulics): F_right = p1 Ap - p2 Ar, F_left = p2 Ap - p1 Ar, areas from bore and rod
+    ap = math.pi * CYL.bore**2 / 4
+    ar = ap - math.pi * CYL.rod**2 / 4
+    fmax = np.max(np.abs(res["F_cyl_left"]))
+    assert res["F_cyl_right"] == pytest.approx(res["p1"] * ap - res["p2"] * ar, rel=1e-12, abs=1e-9 * fmax)
+    assert res["F_cyl_left"] == pytest.approx(res["p2"] * ap - res["p1"] * ar, rel=1e-12, abs=1e-9 * fmax)
 
 
 # ---------------------------------------------------------------- closed forms through runs
@@ -105,6 +112,11 @@ def test_largest_articulation_rate_is_pump_flow_over_displacement(compressible):
     if not compressible:  # the rate itself: measured 2e-5 (the lock's rate error M / c at this load)
         closed = np.array([CYL.max_rate(a)[0] for a in res["alpha"][sel]])
         assert res["alpha_rate"][sel] == pytest.approx(closed, rel=1e-3)
+        # the lines pass what their volumes change by (module docstring of atvsim.core.hydraulics): line 1
+        # grows at rate D1 and takes the pump flow, line 2 shrinks at rate D2 and returns as much
+        d = np.array([CYL.displacements(a) for a in res["alpha"][sel]])
+        assert res["q1"][sel] == pytest.approx(CYL.pump_flow, rel=1e-3)
+        assert res["q2"][sel] == pytest.approx(-res["alpha_rate"][sel] * d[:, 1], rel=1e-12)
     # the angle: d alpha / dt = Q / D1(alpha) from the same start. Compressible oil rings about it (the
     # hydraulic stiffness against the articulation inertia, a few per cent of the rate); the angle
     # measured: 5e-6 rad incompressible, 1.6e-3 rad compressible (the oil first compressed to the load)
@@ -141,6 +153,10 @@ def test_largest_steer_moment_is_relief_pressure_times_displacement(compressible
             assert np.max(np.abs(back / lim)) < 0.02
         else:  # incompressible: the lock clips at p_r D exactly
             assert res["M"][sel] == pytest.approx(lim, rel=1e-12)
+            # so the loaded line is at the relief pressure, the other at tank pressure (gauge 0), and
+            # the reported pressures give the moment back: M = p1 D1 - p2 D2 (module docstring)
+            assert hi == pytest.approx(np.full(hi.size, cyl.relief_pressure), rel=1e-12) and np.all(lo == 0.0)
+            assert res["M"][sel] == pytest.approx(res["p1"][sel] * d[:, 0] - res["p2"][sel] * d[:, 1], rel=1e-12)
         # pressure-limited, not flow-limited: the unit creeps (regularised friction) well below Q / D
         assert np.all(np.abs(res["alpha_rate"][sel]) < 0.1 * abs(cyl.max_rate(0.0)[0]))
 
@@ -215,17 +231,40 @@ def test_pure_pursuit_error_decays_on_a_straight_line_after_an_offset():
     assert abs(e[-1]) < 0.01 and abs(res["heading_error"][-1]) < 1e-3
 
 
+def test_arc_length_state_follows_the_projection_on_a_straight_line():
+    """The arc-length state starts at the projection and moves at the front CG's speed along the path
+    plus k_s (s_proj - s_hat). On a straight line the projection moves at exactly that speed (the
+    velocity's component along the line), so s_hat stays on it, here while the vehicle, heading 0.6
+    rad off a line at 0.6 rad, turns onto it (tight tolerances: the state is integrated)."""
+    path = ReferencePath.from_segments([Straight(200.0)], heading=0.6, spacing=1.0)
+    fol = PathFollower(path=path, actuator=HydraulicSteer(cylinders=CYL, alpha=0.0))
+    res = simulate(Model(BV, FirmGround(), SpeedHold(speed=3.0), fol), 20.0, method="ros23", dt=0.25, rtol=1e-10,
+                   atol=1e-10)
+    assert res.success and res["heading_error"][0] == pytest.approx(-0.6, abs=1e-12)
+    assert res["path_s"][-1] > 40.0
+    assert res["path_s_hat"] == pytest.approx(res["path_s"], abs=1e-5)
+
+
 def test_path_speed_cap_slows_the_speed_hold_in_the_curve():
     R, a_lat = 10.0, 0.5
     path = ReferencePath.from_segments([Straight(30.0), Arc(R, math.pi), Straight(30.0)], spacing=0.25)
     fol = PathFollower(path=path, actuator=HydraulicSteer(cylinders=CYL, alpha=0.0), lateral_acceleration=a_lat)
-    res = simulate(Model(BV, FirmGround(), SpeedHold(speed=4.0), fol), 25.0, method="ros23", dt=0.25)
+    # braking within 8 kN: with the unlimited default the hard stop for the curve lifts a road wheel at
+    # 5 s and the run ends (terminal lift-off) before the curve, where the checks below look
+    res = simulate(Model(BV, FirmGround(), SpeedHold(speed=4.0, max_thrust=8000.0), fol), 25.0, method="ros23",
+                   dt=0.25)
+    assert res.status == "completed"
     cap = math.sqrt(a_lat * R)
     s = res["path_s"]
     mid = (s > 30.0 + 0.4 * math.pi * R) & (s < 30.0 + 0.6 * math.pi * R)
+    assert np.count_nonzero(mid) > 5
     assert res["speed_cap"][mid] == pytest.approx(cap, rel=1e-3)  # Menger curvature of an arc: exact
     assert res["v1x"][mid] == pytest.approx(cap, rel=0.03)
     assert res["v1x"][res.time < 2.0] == pytest.approx(4.0, rel=0.02)
+    # the cap looks `preview` = 10 m ahead: it is the arc's from 10 m before the arc on, not before
+    ahead = (s > 30.0 - 10.0 + 0.5) & (s < 30.0 - 0.5)
+    assert np.count_nonzero(ahead) > 3 and res["speed_cap"][ahead] == pytest.approx(cap, rel=1e-3)
+    assert np.all(res["speed_cap"][s < 30.0 - 10.0 - 0.5] > 2 * cap)
 
 
 # ---------------------------------------------------------------- scenario tables and bad input
