@@ -126,7 +126,7 @@ F_PF = ("tests/test_pathfollow.py", "tests/test_drivers.py")
 F_PROF = ("tests/test_profiles.py", "tests/test_path.py", "tests/test_compiled.py", "tests/test_drivers.py")
 F_PATH = ("tests/test_path.py", "tests/test_paper_figures.py", "tests/test_cli.py")
 F_STEADY = ("tests/test_steady.py",)
-F_VAL = ("tests/test_bad_inputs.py", "tests/test_vehicle.py", "tests/test_scenario.py")
+F_VAL = ("tests/test_profiles.py", "tests/test_bad_inputs.py", "tests/test_vehicle.py", "tests/test_scenario.py")
 F_BATCH = ("tests/test_batch.py", "tests/test_sweep.py")
 F_IO = ("tests/test_vehicle.py", "tests/test_terrain.py", "tests/test_outputs.py", "tests/test_scenario.py",
         "tests/test_cli.py", "tests/test_dynamics.py")
@@ -588,7 +588,7 @@ MUTATIONS: list[Mutation] = [
       why="a real step in the complex-step input Jacobian"),
     # ------------------------------------------------------------------ input checks, batches
     M("V1", "io", "_validate.py", "(gt is not None and not x > gt)", "(gt is not None and not x >= gt)",
-      _t("test_bad_inputs.py", "test_malformed_file_is_one_clear_line[scenario-ramp-zero-duration]"), F_VAL,
+      _t("test_profiles.py", "test_parse_errors[ramp:0:1:0-ramp.duration = 0.0]"), F_VAL,
       why="a strict bound admits its limit"),
     M("B1", "io", "sim/batch.py", "key = tuple(values.items())", "key = ()", _t("test_batch.py"), F_BATCH,
       why="every run reuses the first run's model"),
