@@ -545,7 +545,11 @@ def test_lift_off_event_fires_where_the_closed_form_margin_vanishes():
     k_pitch = h * n * L / (2 * np.sum(np.linspace(L / 2, -L / 2, n) ** 2))
     ang, psi = math.atan(0.8), -math.pi / 2  # heading 0 runs along the contour, downhill to the right
     assert 1 - 0.8 * k_roll > 0 and 1 - 0.8 * math.hypot(k_roll, k_pitch) < 0
-    terr = FirmGround(mu=1.2, f_r=1.2)
+    # The hold is quasi-static creep in the friction band (docs/slopes-hydraulics.md): started from rest, the
+    # vehicle first slips into it. The band of 0.02 m/s (the former default) makes that start-up a smooth
+    # transient; with the converged 2e-5 m/s the start-up slide (4.5 m/s^2 sideways before the friction engages)
+    # transfers enough load to trip the event within the first millisecond.
+    terr = FirmGround(mu=1.2, f_r=1.2, regularisation_speed=0.02)
     p = model_array(veh, terr, slope=Slope(angle=ang, fall_heading=psi))
     drive, steer = ThrustDrive(), PrescribedSteer(alpha=Ramp(start=0.0, stop=1.2, duration=60.0))
     model = Model(veh, terr, drive, steer, events=(LiftOff(),), slope=Slope(angle=ang, fall_heading=psi))
