@@ -127,6 +127,7 @@ JSON_ARGS = {
     ("kinematics",): ["--alpha", "-0.4:0.4:3"],  # alpha = 0: infinite radii
     ("steady",): ["--alpha", "-0.2:0.2:3", "--speed", "1"],
     ("paper", "audit"): ["--samples", "3"],
+    ("presets",): [],
 }
 
 

@@ -11,6 +11,8 @@ def register(sub: Any) -> None:
     """Add the command's parser to ``sub``."""
     ps = sub.add_parser("presets", help="list the shipped vehicle and terrain presets")
     ps.add_argument("--show", metavar="NAME", help="print one preset as TOML")
+    ps.add_argument("--format", choices=("text", "json"), default="text",
+                    help="the listing as tab-separated text (default) or json (docs: the JSON layout)")
     ps.set_defaults(func=cmd_presets)
 
 
@@ -24,8 +26,15 @@ def cmd_presets(args: argparse.Namespace) -> int:
         else:
             sys.stdout.write(preset(args.show).to_toml())
         return 0
-    for name in list_presets():
-        print(f"vehicle\t{name}\t{preset(name).source}")
-    for name in list_terrain_presets():
-        print(f"terrain\t{name}\t{load_terrain(name).source}")
+    rows = [("vehicle", name, preset(name).source) for name in list_presets()]
+    rows += [("terrain", name, load_terrain(name).source) for name in list_terrain_presets()]
+    if args.format == "json":
+        import pandas as pd
+
+        from ._common import write_table
+
+        write_table(sys.stdout, pd.DataFrame(rows, columns=["kind", "name", "source"]), "json", command="presets")
+        return 0
+    for kind, name, source in rows:
+        print(f"{kind}\t{name}\t{source}")
     return 0
