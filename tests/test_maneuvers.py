@@ -15,13 +15,17 @@ from atvsim.analysis import maneuvers as mv
 from atvsim.cli import main
 
 BV = preset("bv206-class")
+#: A wide friction band, m/s: these tests compare two paths or formulations of one model, not the
+#: friction limit; on the converged default band (2e-5 m/s) the in-band sliding speeds make
+#: accelerations and forces stiff to the last digits the comparisons need (docs/theory.md).
+WIDE = 0.02
 
 
 def test_steady_circle_against_the_steady_solver_and_the_corner_geometry():
-    res = mv.run_maneuver("steady-circle", BV, FirmGround())
+    res = mv.run_maneuver("steady-circle", BV, FirmGround(regularisation_speed=WIDE))
     vd = mv.vehicle_data(BV)
     amax = vd.cylinders.articulation_limit
-    st = steady_turn(BV, FirmGround(), amax, vd.speeds["circle_speed"])
+    st = steady_turn(BV, FirmGround(regularisation_speed=WIDE), amax, vd.speeds["circle_speed"])
     assert res.value("front_cg_radius") == pytest.approx(st.R1, rel=1e-4)
     assert res.value("rear_cg_radius") == pytest.approx(st.R2, rel=1e-4)
     assert res.value("circle_fit_rms") < 1e-3

@@ -663,7 +663,7 @@ CLI_CASES = {
     "path-t-end-1e9": (["path", "--steer", "0.3", "--t-end", "1e9"], "t_end"),
     "path-dt-1e-12": (["path", "--steer", "0.3", "--t-end", "1", "--dt", "1e-12"], "dt = 1e-12"),
     "path-profile-device": (["path", "--steer", "table:/dev/zero", "--t-end", "1"], "is a device"),
-    "audit-seed-negative": (["paper", "audit", "--seed", "-1"], "seed = -1"),
+    "audit-seed-negative": (["paper", "audit", "--seed", "-1"], "--seed: '-1': expected an integer >= 0"),
     "kinematics-vehicle-device": (["kinematics", "--vehicle", "/dev/zero", "--alpha", "0.3"], "is a device"),
 }
 
@@ -673,7 +673,11 @@ def test_bad_arguments_give_one_line_and_exit_2(case, tmp_path, capsys):
     argv, needle = CLI_CASES[case]
     if argv[0] == "path":
         argv = [*argv, "--out", str(tmp_path / "p.csv")]
-    assert main(argv) == 2
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # an argument the parser refuses exits from main, status 2, as on the console
+        code = exc.code
+    assert code == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and needle in err and "Traceback" not in err, err
     assert list(tmp_path.iterdir()) == []

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..sim.assembly import FORMULATIONS
-from ._common import vehicle
+from ._common import vehicle, write_table
 
 
 def register(sub: Any) -> None:
@@ -98,10 +98,9 @@ def cmd_stability(args: argparse.Namespace) -> int:
     steer = SteerMoment() if args.steer == "moment" else SteerServo(kp=args.kp, kd=args.kd)
     model = Model(veh, terrain, drive, steer, formulation=args.formulation)
     table = pd.concat([eigen_table(model, speeds, alpha=a) for a in alphas], ignore_index=True)
-    if args.format == "json":
-        sys.stdout.write(table.to_json(orient="records", indent=1) + "\n")
-    else:
-        sys.stdout.write(table.to_csv(index=False, float_format="%.10g"))
+    write_table(sys.stdout, table, args.format, command="stability",
+                reasons={c: "no steady turn at this point (see reason)"
+                         for c in ("real_1_s", "imag_1_s", "damping", "frequency_rad_s")})
     for _, r in table[~table.converged].iterrows():
         print(f"no steady turn at alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s: {r.reason}", file=sys.stderr)
     ok = table[table.converged]

@@ -41,11 +41,46 @@ def failure_message(method: str, info: np.ndarray) -> str:
     return f"solver {method!r} failed at t = {info[ci.INFO_T]:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason}"
 
 
-def check_model(model: Model, method: str) -> None:
-    """Refuse what the compiled methods cannot run (user terrain models)."""
+#: Largest |h lambda| on the negative real axis for which classical RK4 is stable (2.785; Hairer &
+#: Wanner, Solving ODEs II, Fig. IV.2.1); dopri5's interval is longer (3.3), so one bound serves both.
+EXPLICIT_STABILITY = 2.785
+
+
+def friction_time_scale(model: Model) -> float:
+    """The relaxation time of a track sliding inside the friction band, s.
+
+    The regularised friction force of a track is ``c N s / v_r`` for a sliding
+    speed ``s`` inside the band ``|s| < v_r`` (``c`` the larger resistance
+    coefficient, ``N`` its normal load, ``v_r`` the terrain's
+    ``regularisation_speed``): on a unit of mass ``N / g`` that is a decay
+    rate ``c g / v_r``, and its inverse is the time scale returned.
+    """
+    coeffs = model.terrain.coefficients
+    return float(model.terrain.regularisation_speed) / (max(coeffs) * float(model.gravity))
+
+
+def check_model(model: Model, options: SolverOptions) -> None:
+    """Refuse what the compiled methods cannot run.
+
+    A user terrain model (the compiled methods know the built-in ones), and a
+    fixed step of an explicit method (rk4, dopri5 with ``fixed_step``) above
+    its stability limit on the friction band, ``EXPLICIT_STABILITY`` times
+    `friction_time_scale`: there the sliding speeds of the tracks oscillate
+    from step to step and the result is wrong without any error being raised.
+    """
+    method = options.method
     if not model.compiled:
         raise ConfigError(f"method = {method!r}: compiled methods need a built-in terrain (FirmGround, SoftGround); "
                           f"{type(model.terrain).__name__} runs with a solve_ivp method such as 'LSODA'")
+    explicit = method in ("rk4", "dopri5")
+    if explicit and (options.fixed_step or not options.info.adaptive):
+        limit = EXPLICIT_STABILITY * friction_time_scale(model)
+        h = options.fixed_step_size
+        if h > limit:
+            raise ConfigError(
+                f"step = {h:g} s: method = {method!r} with a fixed step is unstable above {limit:.3g} s on this "
+                f"terrain (friction band regularisation_speed = {model.terrain.regularisation_speed:g} m/s); "
+                "give step <= that, or use an adaptive method such as 'ros4' or 'LSODA'")
 
 
 def step_settings(options: SolverOptions) -> tuple[float, float, int, bool]:
@@ -106,7 +141,7 @@ def event_records(model: Model, ev_rows: np.ndarray) -> list[EventRecord]:
 def simulate(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, options: SolverOptions,
              progress: Callable[[float], None] | None = None) -> RawRun:
     """Integrate ``model`` from ``x0`` at t = 0 to ``t_end`` in compiled code."""
-    check_model(model, options.method)
+    check_model(model, options)
     h, max_step, max_steps, fixed = step_settings(options)
     raw = run(model.params, model.controls, x0, t_end, t_out, np.asarray(model.breakpoints), options.method,
               options.rtol, options.atol, h, max_step, max_steps, fixed, options.max_events, summaries=False)

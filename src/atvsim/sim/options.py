@@ -52,12 +52,13 @@ class Method:
 #: Integration methods by name.
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("ros4", "compiled", 4, True, ci.METHOD_ROS4,
-           "L-stable Rosenbrock 4(3) (Shampine 1982); the mild stiffness of regularised friction sets no step limit"),
+           "L-stable Rosenbrock 4(3) (Shampine 1982); friction stiffness sets no step limit; steps end on output rows"),
     Method("ros23", "compiled", 2, True, ci.METHOD_ROS23,
-           "Rosenbrock 2(3) W-method (Shampine & Reichelt 1997), reuses its Jacobian"),
+           "Rosenbrock 2(3) W-method (Shampine & Reichelt 1997), reuses its Jacobian; steps end on output rows"),
     Method("dopri5", "compiled", 5, True, ci.METHOD_DOPRI5,
            "Dormand-Prince 5(4) with dense output (explicit)"),
-    Method("rk4", "compiled", 4, False, ci.METHOD_RK4, "classical Runge-Kutta, fixed step"),
+    Method("rk4", "compiled", 4, False, ci.METHOD_RK4,
+           "classical Runge-Kutta, fixed step (refused above its stability limit on the friction band)"),
     Method("LSODA", "scipy", 5, True, -1, "solve_ivp LSODA (stiffness switching), the reference"),
     Method("Radau", "scipy", 5, True, -1, "solve_ivp Radau IIA"),
     Method("BDF", "scipy", 5, True, -1, "solve_ivp BDF"),

@@ -82,8 +82,12 @@ class Scenario:
 
     Attributes
     ----------
-    vehicle, terrain, drive, steer
-        The model and its inputs.
+    vehicle : Vehicle
+    terrain : Terrain
+    drive : Drive
+        The drive (`ThrustDrive`, `SpeedHold`, `PowerDrive`, ...).
+    steer : Steer
+        The steering mode (`PrescribedSteer`, `SteerMoment`, `SteerServo`, ...).
     t_end : float
         End time, s.
     options : SolverOptions
@@ -256,7 +260,7 @@ def output_path(value: Any, key: str, where: str) -> Path:
 
 
 def scenario_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] = ".", where: str = "scenario") -> Scenario:
-    """Build a :class:`Scenario` from a parsed TOML table (paths relative to ``base``)."""
+    """Build a `Scenario` from a parsed TOML table (paths relative to ``base``)."""
     b = Path(base)
     if isinstance(data, dict) and "sweep" in data and "parameters" in data:
         raise FileKindError(f"{where}: a sweep file ([sweep], [parameters]), not a scenario (read it with load_sweep_spec)",

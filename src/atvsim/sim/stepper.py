@@ -199,7 +199,7 @@ class Stepper:
         if not opts.compiled:
             raise ConfigError(f"method = {opts.method!r}: the stepper needs a compiled method ("
                               + ", ".join(m for m, i in METHODS.items() if i.backend == "compiled") + ")")
-        check_model(model, opts.method)
+        check_model(model, opts)
         self.t = v.real("t0", t0)
         x = model.initial_state(x0)
         self.model, values = constant_inputs(model, t=self.t)
