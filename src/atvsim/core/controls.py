@@ -28,12 +28,15 @@ import numpy as np
 from . import params as P
 from . import state as S
 from ._jit import inline, jit
-from .dynamics import WORKSPACE_SIZE, load_margin_of, rhs_ws, state_derivative
+from .dynamics import N_BASIS, WORKSPACE_SIZE, load_margin_of, load_moments_at, rhs_ws, state_derivative
 from .dynamics import solve_unknowns_from_basis as solve_from_basis_inline
 from .kinematics import rear_velocity
+from .terradyn import belt_slip, soil_track
+from .terra import apply_affine, order_rule, track_shear_affine
+from .slope import normal_gravity
 
 # header positions
-DRIVE_KIND = 0  #: 0 four thrust profiles, 1 PI speed hold, 2 power-limited
+DRIVE_KIND = 0  #: 0 four thrust profiles, 1 PI speed hold, 2 power-limited, 3 belt speeds, 4 sprocket torques
 STEER_KIND = 1  #: 0 prescribed alpha, 1 steer-moment profile, 2 servo
 KP = 2  #: speed-hold proportional gain, N/(m/s)
 KI = 3  #: speed-hold integral gain, N/m
@@ -74,6 +77,18 @@ STEER_N_OUTPUTS = 36  #: number of the steering's own outputs (after the drive's
 #: Header slots 37-69 are reserved for the drive modes of the terramechanics (belt speeds, sprocket
 #: torques), 70-109 for the steering modes of the real vehicle (hydraulic cylinders, path following).
 DRIVE_BLOCK = 37
+# drive modes on soil (terramechanics): the tracks are driven through their belts
+ACTUATOR = 37  #: speed hold: what the PI acts through (ACTUATOR_THRUST, ACTUATOR_BELT_SPEED, ACTUATOR_TORQUE)
+OFF_TRACK_FL = 38  #: offset of the front-left track's profile: belt speed (m/s) or sprocket torque (N m)
+OFF_TRACK_FR = 39
+OFF_TRACK_RL = 40
+OFF_TRACK_RR = 41
+BELT_RATIO_FL = 42  #: speed hold through the belts: each belt's speed is this factor x the commanded speed
+BELT_RATIO_FR = 43
+BELT_RATIO_RL = 44
+BELT_RATIO_RR = 45
+MAX_BELT_SPEED = 46  #: speed hold through the belts: limit of the commanded belt speed, m/s
+MAX_TORQUE = 47  #: speed hold through the sprockets: limit of the total sprocket torque, N m
 STEER_BLOCK = 70
 HEADER_SIZE = 110
 
@@ -89,6 +104,20 @@ PROFILE_SINE = 1
 DRIVE_THRUST = 0
 DRIVE_SPEED_HOLD = 1
 DRIVE_POWER = 2
+DRIVE_TRACK_SPEED = 3  #: the four belt speeds as profiles (soil)
+DRIVE_TORQUE = 4  #: the four sprocket torques as profiles, the belt speeds as states (soil)
+ACTUATOR_THRUST = 0
+ACTUATOR_BELT_SPEED = 1
+ACTUATOR_TORQUE = 2
+
+#: The outputs of the drives on soil (`soil_outputs`), per track (1L, 1R, 2L, 2R) and then for the
+#: vehicle; a drive on soil declares them in this order.
+TRACK_TAGS = ("1L", "1R", "2L", "2R")
+SOIL_TRACK_OUTPUTS = ("slip", "belt_speed", "thrust", "compaction", "sinkage", "sprocket_torque",
+                      "sprocket_power")
+SOIL_VEHICLE_OUTPUTS = ("drawbar_pull", "tractive_efficiency", "sprocket_power", "sliding_power",
+                        "compaction_power")
+SOIL_OUTPUT_NAMES = tuple(f"{q}_{t}" for q in SOIL_TRACK_OUTPUTS for t in TRACK_TAGS) + SOIL_VEHICLE_OUTPUTS
 STEER_PRESCRIBED = 0
 STEER_MOMENT = 1
 STEER_SERVO = 2
@@ -153,6 +182,10 @@ def inputs(p, c, t, xe, u):
     """Fill the input vector ``u`` at time ``t`` and effective state ``xe``; returns the speed-error rate."""
     rate = 0.0
     dk = int(c[DRIVE_KIND])
+    ib = belt_states(c)
+    for k in range(4):
+        u[S.VT1L + k] = xe[ib + k] if ib >= 0 else 0.0
+        u[S.TQ1L + k] = 0.0
     if dk == DRIVE_THRUST:
         u[S.T1L] = profile_at(c, int(c[OFF_FL]), t)[0]
         u[S.T1R] = profile_at(c, int(c[OFF_FR]), t)[0]
@@ -163,15 +196,36 @@ def inputs(p, c, t, xe, u):
         e = ref - xe[S.V1X]
         rate = e
         total = c[KP] * e + c[KI] * xe[S.SPEED_ERROR_INTEGRAL] + c[FEEDFORWARD]
-        mt = c[MAX_THRUST]
-        total = min(max(total, -mt), mt)
-        u[S.T1L], u[S.T1R], u[S.T2L], u[S.T2R] = split_thrust(total, c[FRONT_SHARE], c[DIFFERENTIAL])
+        act = int(c[ACTUATOR])
+        if act == ACTUATOR_BELT_SPEED:  # belt speed = ratio x (v_ref + PI); the integral supplies the slip
+            vmax = c[MAX_BELT_SPEED]
+            cmd = min(max(ref + total, -vmax), vmax)
+            u[S.T1L] = u[S.T1R] = u[S.T2L] = u[S.T2R] = 0.0
+            for k in range(4):
+                u[S.VT1L + k] = c[BELT_RATIO_FL + k] * cmd
+        elif act == ACTUATOR_TORQUE:  # total sprocket torque from the PI, shared like a thrust
+            mt = c[MAX_TORQUE]
+            total = min(max(total, -mt), mt)
+            u[S.T1L] = u[S.T1R] = u[S.T2L] = u[S.T2R] = 0.0
+            u[S.TQ1L], u[S.TQ1R], u[S.TQ2L], u[S.TQ2R] = split_thrust(total, c[FRONT_SHARE], c[DIFFERENTIAL])
+        else:
+            mt = c[MAX_THRUST]
+            total = min(max(total, -mt), mt)
+            u[S.T1L], u[S.T1R], u[S.T2L], u[S.T2R] = split_thrust(total, c[FRONT_SHARE], c[DIFFERENTIAL])
     # --8<-- [start:power-law]
     elif dk == DRIVE_POWER:  # total thrust P / v, limited at low speed by min_speed and max_thrust
         power = profile_at(c, int(c[OFF_POWER]), t)[0]
         total = min(power / max(xe[S.V1X], c[MIN_SPEED]), c[MAX_THRUST])
         u[S.T1L], u[S.T1R], u[S.T2L], u[S.T2R] = split_thrust(total, c[FRONT_SHARE], c[DIFFERENTIAL])
     # --8<-- [end:power-law]
+    elif dk == DRIVE_TRACK_SPEED:
+        u[S.T1L] = u[S.T1R] = u[S.T2L] = u[S.T2R] = 0.0
+        for k in range(4):
+            u[S.VT1L + k] = profile_at(c, int(c[OFF_TRACK_FL + k]), t)[0]
+    elif dk == DRIVE_TORQUE:
+        u[S.T1L] = u[S.T1R] = u[S.T2L] = u[S.T2R] = 0.0
+        for k in range(4):
+            u[S.TQ1L + k] = profile_at(c, int(c[OFF_TRACK_FL + k]), t)[0]
     sk = int(c[STEER_KIND])
     u[S.STEER_MOMENT] = 0.0
     u[S.DDALPHA] = 0.0
@@ -192,6 +246,47 @@ def inputs(p, c, t, xe, u):
 
 
 @inline
+def belt_states(c):
+    """Index in the state of the four belt speeds (front-left, front-right, rear-left, rear-right), or -1.
+
+    The sprocket-torque drives (`DRIVE_TORQUE`, a speed hold through `ACTUATOR_TORQUE`) carry the
+    belt speeds as states; the other drives have none.
+    """
+    dk = int(c[DRIVE_KIND])
+    if dk == DRIVE_TORQUE or (dk == DRIVE_SPEED_HOLD and int(c[ACTUATOR]) == ACTUATOR_TORQUE):
+        return int(c[DRIVE_STATES])
+    return -1
+
+
+@inline
+def belt_rates(p, c, xe, u, z, basis, dx):
+    """dv_t/dt of the belt states of a sprocket-torque drive into ``dx`` (nothing for other drives).
+
+    Each track: ``J domega/dt = T - r F_x`` with ``v_t = r omega``, so
+    ``dv_t/dt = r (T - r F_x) / J``; ``F_x`` is the track's shear thrust at the solved load
+    moments (its affine form is in ``basis[18:30]``, `atvsim.core.terradyn.soil_basis`). The
+    compaction resistance acts on the running gear, not through the sprocket. A closed belt
+    loop has no net momentum relative to the hull, so the hull equations see the belts only
+    through the shear forces.
+    """
+    ib = belt_states(c)
+    if ib < 0:
+        return
+    dda = u[S.DDALPHA] if mode_of(c) == S.MODE_PRESCRIBED else z[S.DDALPHA_OR_M]
+    mx1, my1, mx2, my2, _, _, _, _ = load_moments_at(p, xe, z[S.DV1X], z[S.DV1Y], z[S.DW1], dda,
+                                                     z[S.JOINT_FX], z[S.JOINT_FY])
+    for k in range(4):
+        unit = k // 2
+        mx = mx1 if unit == 0 else mx2
+        my = my1 if unit == 0 else my2
+        o = 18 + 3 * k
+        fx = basis[o] + mx * basis[o + 1] + my * basis[o + 2]
+        q = unit * P.SOIL_UNIT_STRIDE
+        r = p[q + P.SPROCKET_RADIUS1]
+        dx[ib + k] = r * (u[S.TQ1L + k] - r * fx) / p[q + P.TRACK_INERTIA1]
+
+
+@inline
 def mode_of(c):
     """Steering mode of the dynamics (MODE_PRESCRIBED or MODE_MOMENT)."""
     return S.MODE_PRESCRIBED if int(c[STEER_KIND]) == STEER_PRESCRIBED else S.MODE_MOMENT
@@ -207,11 +302,12 @@ def full_rhs(p, c, t, x, xe, u, z, dx, ws):
     rate = inputs(p, c, t, xe, u)
     ok = rhs_ws(p, xe, u, mode_of(c), dx, z, ws)
     dx[S.SPEED_ERROR_INTEGRAL] = rate
+    belt_rates(p, c, xe, u, z, ws, dx)
     return ok
 
 
 #: Scratch floats :func:`full_rhs` needs.
-RHS_WORKSPACE = 18 + WORKSPACE_SIZE
+RHS_WORKSPACE = N_BASIS + WORKSPACE_SIZE
 
 
 @inline
@@ -239,6 +335,105 @@ def track_power(p, xe, u):
 
 
 @inline
+def drive_power(p, c, xe, u, z):
+    """Power the drive delivers, W: on soil the sprocket power (`sprocket_power`), else `track_power`."""
+    if int(p[P.TERRAIN_KIND]) == P.TERRAIN_SOIL:
+        return sprocket_power(p, c, xe, u, z)
+    return track_power(p, xe, u)
+
+
+@inline
+def sprocket_power(p, c, xe, u, z):
+    """Sum over the four sprockets of torque x rate, W (soil).
+
+    Torque drives: ``T v_t / r``; belt-speed drives: ``F_x v_t``, the shear thrust at the
+    solved loads (the torque that holds the belt speed is ``r F_x``).
+    """
+    total = 0.0
+    if belt_states(c) >= 0:
+        for k in range(4):
+            total += u[S.TQ1L + k] * u[S.VT1L + k] / p[(k // 2) * P.SOIL_UNIT_STRIDE + P.SPROCKET_RADIUS1]
+        return total
+    dda = u[S.DDALPHA] if mode_of(c) == S.MODE_PRESCRIBED else z[S.DDALPHA_OR_M]
+    mx1, my1, mx2, my2, _, _, _, _ = load_moments_at(p, xe, z[S.DV1X], z[S.DV1Y], z[S.DW1], dda,
+                                                     z[S.JOINT_FX], z[S.JOINT_FY])
+    v1x, v1y, w1 = xe[S.V1X], xe[S.V1Y], xe[S.W1]
+    v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, xe[S.ALPHA], xe[S.DALPHA], p[P.L1H], p[P.L2H])
+    s, ws = order_rule(int(p[P.SOIL_ORDER]))
+    g, B = normal_gravity(p), p[P.B]
+    for k in range(4):
+        unit = k // 2
+        side = 1.0 if k % 2 == 0 else -1.0
+        o = unit * P.UNIT_STRIDE
+        b = p[unit * P.SOIL_UNIT_STRIDE + P.TRACK_WIDTH1]
+        vt = u[S.VT1L + k]
+        if unit == 0:
+            vx, vy, w, mx, my = v1x, v1y, w1, mx1, my1
+        else:
+            vx, vy, w, mx, my = v2x, v2y, w2, mx2, my2
+        a = track_shear_affine(int(p[P.SOIL_PRESSURE]), int(p[P.SOIL_SHEAR]), p[o + P.M1], g, p[o + P.L1],
+                               p[o + P.N1], B, b, p[P.SOIL_C], p[P.SOIL_TANPHI], p[P.SOIL_K], vt, vx, vy, w, side,
+                               s, ws)
+        total += apply_affine(a, mx, my)[0] * vt
+    return total
+
+
+@inline
+def soil_outputs(p, c, xe, u, z, out, o):
+    """The outputs `SOIL_OUTPUT_NAMES` at a solved point into ``out[o:o+33]``.
+
+    Per track (1L, 1R, 2L, 2R): slip (`atvsim.core.terradyn.belt_slip` of the belt speed and
+    the track line's forward speed ``v_x - w y``), belt speed (m/s), shear thrust F_x (N),
+    compaction resistance (N), sinkage (m), sprocket torque (N m: the input of a torque
+    drive, else ``r F_x``) and sprocket power (W, torque x v_t / r). For the vehicle: the
+    drawbar pull (the sum of the four tracks' net longitudinal ground forces, shear plus
+    compaction, each in its unit's frame, N), the tractive efficiency (the power of the
+    ground forces on the hulls, ``sum F_x v_x + F_y v_y + M_z w`` over the tracks, over the
+    sprocket power; 0 where either is not positive: running straight with a drawbar load
+    it is ``DP v / P``), the total sprocket power, the power dissipated by the belts'
+    sliding over the soil and the power spent on compaction (W).
+    """
+    dda = u[S.DDALPHA] if mode_of(c) == S.MODE_PRESCRIBED else z[S.DDALPHA_OR_M]
+    mx1, my1, mx2, my2, _, _, _, _ = load_moments_at(p, xe, z[S.DV1X], z[S.DV1Y], z[S.DW1], dda,
+                                                     z[S.JOINT_FX], z[S.JOINT_FY])
+    v1x, v1y, w1 = xe[S.V1X], xe[S.V1Y], xe[S.W1]
+    v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, xe[S.ALPHA], xe[S.DALPHA], p[P.L1H], p[P.L2H])
+    hb = 0.5 * p[P.B]
+    torque_drive = belt_states(c) >= 0
+    dp = ptot = slide = comp = pbody = 0.0
+    for k in range(4):
+        unit = k // 2
+        side = 1.0 if k % 2 == 0 else -1.0
+        if unit == 0:
+            vx, vy, w, mx, my = v1x, v1y, w1, mx1, my1
+        else:
+            vx, vy, w, mx, my = v2x, v2y, w2, mx2, my2
+        vt = u[S.VT1L + k]
+        fx, fy, mz, fxc, rc, zk, diss, _ = soil_track(p, unit, vx, vy, w, vt, side, mx, my)
+        r = p[unit * P.SOIL_UNIT_STRIDE + P.SPROCKET_RADIUS1]
+        vline = vx - w * side * hb
+        tq = u[S.TQ1L + k] if torque_drive else r * fx
+        pw = tq * vt / r
+        out[o + k] = belt_slip(vt, vline)
+        out[o + 4 + k] = vt
+        out[o + 8 + k] = fx
+        out[o + 12 + k] = rc
+        out[o + 16 + k] = zk
+        out[o + 20 + k] = tq
+        out[o + 24 + k] = pw
+        dp += fx + fxc
+        pbody += fx * vx + fy * vy + mz * w + fxc * vline
+        ptot += pw
+        slide += diss
+        comp -= fxc * vline
+    out[o + 28] = dp
+    out[o + 29] = pbody / ptot if (ptot > 0.0 and pbody > 0.0) else 0.0
+    out[o + 30] = ptot
+    out[o + 31] = slide
+    out[o + 32] = comp
+
+
+@inline
 def event_value(p, c, k, t, xe, u, z):
     """Value of event ``k`` (crosses zero at the event)."""
     if k == EVENT_LIFT_OFF:
@@ -252,8 +447,12 @@ def event_value(p, c, k, t, xe, u, z):
 
 @inline
 def drive_outputs(p, c, t, xe, u, z, out, o):
-    """Write the drive's own outputs (``c[DRIVE_N_OUTPUTS]`` of them) into ``out[o:]``; none for the drives so far."""
-    return
+    """Write the drive's own outputs (``c[DRIVE_N_OUTPUTS]`` of them) into ``out[o:]``.
+
+    The drives on soil write `SOIL_OUTPUT_NAMES` (`soil_outputs`); the other drives have none.
+    """
+    if int(c[DRIVE_N_OUTPUTS]) > 0 and int(p[P.TERRAIN_KIND]) == P.TERRAIN_SOIL:
+        soil_outputs(p, c, xe, u, z, out, o)
 
 
 @inline

@@ -41,6 +41,7 @@ from .ground import rmin, rmax, firm_wheel_load, soft_pressure, track_forces, tr
 from .kinematics import rear_velocity
 from .linalg import lu_factor, lu_solve
 from .slope import normal_gravity, slope_gravity
+from .terradyn import TRACK_BASIS, soil_basis, soil_load_margin, soil_track
 
 
 @inline
@@ -50,16 +51,28 @@ def unit_block(p, unit):
     return p[o + P.M1], p[o + P.I1Z], p[o + P.L1H], p[o + P.L1], p[o + P.H1C], p[o + P.N1]
 
 
+#: Floats of the ground basis: 9 per unit (`ground_basis`), then on soil the per-track shear thrust
+#: (`atvsim.core.terradyn.soil_basis`, 6 per unit) the belt and sprocket equations read.
+N_BASIS = 18 + 2 * TRACK_BASIS
+
+
 @inline
-def ground_basis(p, unit, vx, vy, w, out, o):
+def ground_basis(p, unit, vx, vy, w, vtl, vtr, out, o):
     """Ground force (Fx, Fy, Mz) of ``unit`` as an affine function of the load moments, into out[o:o+9].
 
     ``out[o:o+3]`` is the force at (Mx, My) = (0, 0), ``out[o+3:o+6]`` its
     derivative with respect to Mx and ``out[o+6:o+9]`` with respect to My
     (one pass over the contact, :func:`atvsim.core.ground.track_forces_affine`).
+    On soil the force depends on the belt speeds ``vtl``, ``vtr`` of the unit's tracks
+    (m/s) and the per-track shear thrust goes to ``out[18 + 6 unit:]``
+    (`atvsim.core.terradyn.soil_basis`; real part only: the soil law is not complex-step
+    differentiable).
     """
     m, _, _, L, _, n = unit_block(p, unit)
     kind = int(p[P.TERRAIN_KIND])
+    if kind == P.TERRAIN_SOIL:
+        soil_basis(p, unit, vx.real, vy.real, w.real, vtl.real, vtr.real, out, o, 18 + TRACK_BASIS * unit)
+        return
     g, B = normal_gravity(p), p[P.B]
     cl, cn, eps = p[P.C_LAT], p[P.C_LON], p[P.EPS]
     a = track_forces_affine(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 1.0)
@@ -240,12 +253,15 @@ def solve_small(A, b, n, piv):
 
 
 @inline
-def fill_basis(p, x, basis):
-    """Ground-force basis of both units at state ``x`` (18 numbers)."""
+def fill_basis(p, x, u, basis):
+    """Ground-force basis of both units at state ``x`` and inputs ``u`` (the belt speeds on soil).
+
+    ``basis`` holds `N_BASIS` floats (18 off soil are enough: the rest is not written).
+    """
     v1x, v1y, w1 = x[S.V1X], x[S.V1Y], x[S.W1]
     v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, x[S.ALPHA], x[S.DALPHA], p[P.L1H], p[P.L2H])
-    ground_basis(p, 0, v1x, v1y, w1, basis, 0)
-    ground_basis(p, 1, v2x, v2y, w2, basis, 9)
+    ground_basis(p, 0, v1x, v1y, w1, u[S.VT1L], u[S.VT1R], basis, 0)
+    ground_basis(p, 1, v2x, v2y, w2, u[S.VT2L], u[S.VT2R], basis, 9)
 
 
 @inline
@@ -291,10 +307,13 @@ def solve_unknowns_ws(p, x, u, mode, basis, z, ws):
 
 @inline
 def rhs_ws(p, x, u, mode, dx, z, ws):
-    """:func:`rhs` with caller-owned scratch ``ws`` (18 + WORKSPACE_SIZE floats); no allocation."""
-    basis = ws[0:18]
-    fill_basis(p, x, basis)
-    ok = solve_unknowns_ws(p, x, u, mode, basis, z, ws[18:])
+    """:func:`rhs` with caller-owned scratch ``ws`` (N_BASIS + WORKSPACE_SIZE floats); no allocation.
+
+    ``ws[0:N_BASIS]`` keeps the ground basis of this evaluation (the belt equations read it).
+    """
+    basis = ws[0:N_BASIS]
+    fill_basis(p, x, u, basis)
+    ok = solve_unknowns_ws(p, x, u, mode, basis, z, ws[N_BASIS:])
     state_derivative(p, x, u, mode, z, dx)
     dx[S.SPEED_ERROR_INTEGRAL] = 0.0
     return ok
@@ -324,8 +343,8 @@ def solve_unknowns(p, x, u, mode, z):
     bool
         False if the linear system is singular.
     """
-    basis = np.empty(18, x.dtype)
-    fill_basis(p, x, basis)
+    basis = np.empty(N_BASIS, x.dtype)
+    fill_basis(p, x, u, basis)
     return solve_unknowns_from_basis(p, x, u, mode, basis, z)
 
 
@@ -393,6 +412,8 @@ def load_margin_of(p, x, z, mode, u):
         p, x, z[S.DV1X], z[S.DV1Y], z[S.DW1], ddalpha, z[S.JOINT_FX], z[S.JOINT_FY],
     )
     kind = int(p[P.TERRAIN_KIND])
+    if kind == P.TERRAIN_SOIL:
+        return min(soil_load_margin(p, 0, mx1.real, my1.real), soil_load_margin(p, 1, mx2.real, my2.real))
     m1, _, _, L1, _, n1 = unit_block(p, 0)
     m2, _, _, L2, _, n2 = unit_block(p, 1)
     gn = normal_gravity(p)
@@ -402,7 +423,7 @@ def load_margin_of(p, x, z, mode, u):
 
 
 @jit
-def contact_series(p, XE, Z, DDA, forces, loads):
+def contact_series(p, XE, Z, DDA, VT, forces, loads):
     """Per-track ground forces and contact loads at many solved states (output tables).
 
     Parameters
@@ -411,13 +432,17 @@ def contact_series(p, XE, Z, DDA, forces, loads):
         Model parameters (a built-in terrain).
     XE : ndarray (nt, N_STATE)
         Effective states; ``Z`` (nt, N_UNKNOWN) the solved unknowns; ``DDA`` (nt,) ddalpha.
+    VT : ndarray (nt, 4)
+        Belt speeds (front-left, front-right, rear-left, rear-right), m/s (read on soil only).
     forces : ndarray (nt, 2, 2, 3)
         Output: (unit, side left/right, Fx Fy Mz) ground force on each track, body frame.
     loads : ndarray (nt, 2, 2, k)
-        Output: firm ground, the load under each road wheel (front first), N; soft ground,
-        the pressure at the front and rear track ends, N/m.
+        Output: firm ground and soil with the road-wheel load model, the load under each road
+        wheel (front first), N; soft ground and the other soil models, the normal load per unit
+        length at the front and rear track ends, N/m.
     """
     kind = int(p[P.TERRAIN_KIND])
+    wheels = kind == P.TERRAIN_FIRM or (kind == P.TERRAIN_SOIL and int(p[P.SOIL_PRESSURE]) == 2)
     g, B = normal_gravity(p), p[P.B]
     cl, cn, eps = p[P.C_LAT], p[P.C_LON], p[P.EPS]
     for i in range(XE.shape[0]):
@@ -433,15 +458,22 @@ def contact_series(p, XE, Z, DDA, forces, loads):
                 vx, vy, w, Mx, My = v2x, v2y, w2, mx2, my2
             for j in range(2):
                 side = 1.0 if j == 0 else -1.0
-                fx, fy, mz = track_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, Mx, My, side)
+                if kind == P.TERRAIN_SOIL:
+                    fx, fy, mz, fxc, _, _, _, _ = soil_track(p, unit, vx, vy, w, VT[i, 2 * unit + j], side, Mx, My)
+                    fx += fxc
+                    mz -= 0.5 * B * side * fxc
+                else:
+                    fx, fy, mz = track_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, Mx, My, side)
                 forces[i, unit, j, 0] = fx
                 forces[i, unit, j, 1] = fy
                 forces[i, unit, j, 2] = mz
-                if kind == P.TERRAIN_FIRM:
+                if wheels:
                     for k in range(int(n + 0.5)):
                         loads[i, unit, j, k] = firm_wheel_load(m, g, L, n, B, Mx, My, side, k)
                 else:
                     p0, p1 = soft_pressure(m, g, L, B, Mx, My, side)
+                    if kind == P.TERRAIN_SOIL and int(p[P.SOIL_PRESSURE]) == 0:
+                        p1 = 0.0  # uniform along the track
                     loads[i, unit, j, 0] = p0 + p1 * L / 2
                     loads[i, unit, j, 1] = p0 - p1 * L / 2
 
@@ -461,11 +493,11 @@ def unified_form(p, x):
     T : ndarray (4,)
     B : ndarray (4, 5)
     """
-    basis = np.empty(18)
-    fill_basis(p, x, basis)
+    basis = np.empty(N_BASIS)
+    u0 = np.zeros(S.N_INPUT)
+    fill_basis(p, x, u0, basis)
     n = S.N_UNKNOWN
     zero = np.zeros(n)
-    u0 = np.zeros(S.N_INPUT)
     r00 = np.empty(n)
     residual(p, x, u0, zero, S.MODE_MOMENT, basis, r00)
     J = np.empty((n, n))

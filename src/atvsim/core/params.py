@@ -29,7 +29,7 @@ VEHICLE_SIZE = 14  #: length of the flat vehicle parameter array
 
 # model block, after the vehicle block (see atvsim.dynamics.model_array)
 G = 14  #: gravitational acceleration, m/s^2
-TERRAIN_KIND = 15  #: 0 = firm ground (loads under road wheels), 1 = soft ground (uniform pressure)
+TERRAIN_KIND = 15  #: 0 = firm ground (loads under road wheels), 1 = soft ground (uniform pressure), 2 = soil
 C_LAT = 16  #: lateral (steer) resistance coefficient: mu on firm, eps_steer on soft ground
 C_LON = 17  #: longitudinal (motion) resistance coefficient: f_r on firm, eps_long on soft ground
 EPS = 18  #: regularisation speed of sign(): sign(s) -> clip(s / EPS, -1, 1), m/s (0 = hard sign)
@@ -45,11 +45,34 @@ SLOPE_HEADING = 24  #: heading psi of the fall line (the downhill direction) in 
 
 #: First slot of the block reserved for the soil model (terramechanics): slots 25-59.
 SOIL_BLOCK = 25
+# soil (SoilGround, docs/terramechanics.md), SI: the Bekker and Janosi-Hanamoto parameters and the numerics
+SOIL_N = 25  #: sinkage exponent n, -
+SOIL_KC = 26  #: cohesive modulus k_c, N/m^(n+1)
+SOIL_KPHI = 27  #: frictional modulus k_phi, N/m^(n+2)
+SOIL_C = 28  #: cohesion c, Pa
+SOIL_TANPHI = 29  #: tan of the angle of internal shearing resistance, -
+SOIL_K = 30  #: shear deformation modulus K, m
+SOIL_PRESSURE = 31  #: normal-load model (atvsim.core.terra PRESSURE_UNIFORM, _LINEAR, _ROAD_WHEELS)
+SOIL_SHEAR = 32  #: shear-displacement form (atvsim.core.terra SHEAR_BODY, SHEAR_GROUND)
+SOIL_ORDER = 33  #: Gauss-Legendre points per piece of the contact (1 to atvsim.core.terra.MAX_ORDER)
+# the track geometry each unit's soil contact needs (front block, then the rear block SOIL_UNIT_STRIDE later)
+TRACK_WIDTH1 = 34  #: track width b of the front unit, m
+SPROCKET_RADIUS1 = 35  #: sprocket pitch radius of the front unit, m (belt speed = radius x sprocket rate)
+TRACK_INERTIA1 = 36  #: rotary inertia of sprocket, belt and running gear about the sprocket axis, kg m^2 (0: not given)
+COMPACTION_R0_1 = 37  #: Bekker compaction resistance of one front track at its static load m1 g / 2, N
+COMPACTION_SLOPE1 = 38  #: its derivative with respect to the track load at the static load, -
+TRACK_WIDTH2 = 39  #: the same for the rear unit
+SPROCKET_RADIUS2 = 40
+TRACK_INERTIA2 = 41
+COMPACTION_R0_2 = 42
+COMPACTION_SLOPE2 = 43
+SOIL_UNIT_STRIDE = TRACK_WIDTH2 - TRACK_WIDTH1  #: offset between the front and rear track blocks
 
 MODEL_SIZE = 60  #: length of the full flat model parameter array
 
 TERRAIN_FIRM = 0
 TERRAIN_SOFT = 1
+TERRAIN_SOIL = 2  #: soil: Janosi-Hanamoto shear and Bekker compaction from the belt speeds (the soil block)
 
 #: offset between the front-unit and the rear-unit blocks
 UNIT_STRIDE = M2 - M1

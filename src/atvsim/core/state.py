@@ -26,7 +26,17 @@ T2L = 2  #: driving force of the rear-left track, N
 T2R = 3  #: driving force of the rear-right track, N
 STEER_MOMENT = 4  #: steer moment M (+M on the front unit, -M on the rear), N m
 DDALPHA = 5  #: prescribed articulation acceleration, rad/s^2 (prescribed mode only)
-N_INPUT = 6
+# on soil (TERRAIN_SOIL) the tracks are driven through their belts: the thrusts above are 0 and the
+# ground law takes the belt speeds; the sprocket torques drive the belt states of a torque drive
+VT1L = 6  #: belt speed of the front-left track relative to the body (sprocket radius x rate), m/s
+VT1R = 7  #: belt speed of the front-right track, m/s
+VT2L = 8  #: belt speed of the rear-left track, m/s
+VT2R = 9  #: belt speed of the rear-right track, m/s
+TQ1L = 10  #: sprocket torque of the front-left track, N m (torque drives)
+TQ1R = 11
+TQ2L = 12
+TQ2R = 13
+N_INPUT = 14
 
 # unknowns z of the per-evaluation linear solve
 DV1X = 0

@@ -6,7 +6,7 @@ functions; they keep, in a small array ``acc``:
 
 - ``ACC_MAX_ABS_M``: the largest |steer moment|, N m;
 - ``ACC_MIN_MARGIN``: the smallest load margin (< 0: lift-off);
-- ``ACC_ENERGY``: the integral of the track power, J (trapezoid rule over the
+- ``ACC_ENERGY``: the integral of the track power (on soil the sprocket power), J (trapezoid rule over the
   steps; at a breakpoint the power restarts from its right limit);
 - ``ACC_POWER``: the track power at the last point, W.
 
@@ -32,7 +32,7 @@ def summary_start(p, c, xe, u, z, acc):
     acc[ACC_MAX_ABS_M] = abs(C.steer_moment_of(c, u, z))
     acc[ACC_MIN_MARGIN] = C.load_margin(p, c, xe, u, z)
     acc[ACC_ENERGY] = 0.0
-    acc[ACC_POWER] = C.track_power(p, xe, u)
+    acc[ACC_POWER] = C.drive_power(p, c, xe, u, z)
 
 
 @jit
@@ -40,13 +40,13 @@ def summary_restart(p, c, xe, u, z, acc):
     """Take in a breakpoint's right limit: the extremes include it, the power restarts from it."""
     acc[ACC_MAX_ABS_M] = max(acc[ACC_MAX_ABS_M], abs(C.steer_moment_of(c, u, z)))
     acc[ACC_MIN_MARGIN] = min(acc[ACC_MIN_MARGIN], C.load_margin(p, c, xe, u, z))
-    acc[ACC_POWER] = C.track_power(p, xe, u)
+    acc[ACC_POWER] = C.drive_power(p, c, xe, u, z)
 
 
 @jit
 def summary_advance(p, c, dt, xe, u, z, acc):
     """Take in the point reached after ``dt`` s (one step, or part of one up to a terminal event)."""
-    pw = C.track_power(p, xe, u)
+    pw = C.drive_power(p, c, xe, u, z)
     acc[ACC_ENERGY] += 0.5 * (acc[ACC_POWER] + pw) * dt
     acc[ACC_POWER] = pw
     acc[ACC_MAX_ABS_M] = max(acc[ACC_MAX_ABS_M], abs(C.steer_moment_of(c, u, z)))

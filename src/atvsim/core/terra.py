@@ -69,6 +69,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ._jit import inline
 from .ground import firm_sum_x2, firm_wheel_load, sat
 
@@ -86,6 +88,8 @@ SHEAR_GROUND = 1
 
 #: Default number of Gauss-Legendre points per piece of the contact.
 DEFAULT_ORDER = 12
+#: Largest order the compiled dynamics accepts (its rules are tabulated once, `RULE_S`, `RULE_W`).
+MAX_ORDER = 32
 
 #: Boundary-layer split: this many decay lengths K |vt| / |u(x_e)| behind the entry.
 _BL_LENGTHS = 4.0
@@ -219,6 +223,35 @@ def contact_rule(n, s, ws):
         r = 0.5 * (s[k] + 1.0)
         ws[k] = 0.5 * ws[k] * 6.0 * r * (1.0 - r)
         s[k] = r * r * (3.0 - 2.0 * r)
+
+
+def rule_tables(nmax: int) -> tuple[np.ndarray, np.ndarray]:
+    """The rules of `contact_rule` for the orders 1 to ``nmax``, tabulated: row n holds order n in ``[:n]``.
+
+    Built with numpy's Gauss-Legendre nodes (the same nodes as `gauss_legendre` to 1e-15) and the
+    smoothstep map of `contact_rule`. The compiled dynamics reads its rule from these tables
+    (`order_rule`), frozen into the compiled code as constants.
+    """
+    S = np.zeros((nmax + 1, nmax))
+    W = np.zeros((nmax + 1, nmax))
+    for n in range(1, nmax + 1):
+        x, w = np.polynomial.legendre.leggauss(n)
+        r = 0.5 * (x + 1.0)
+        S[n, :n] = r * r * (3.0 - 2.0 * r)
+        W[n, :n] = 0.5 * w * 6.0 * r * (1.0 - r)
+    S.setflags(write=False)
+    W.setflags(write=False)
+    return S, W
+
+
+#: Tabulated contact rules (nodes, weights) of the orders 1 to `MAX_ORDER` (`rule_tables`).
+RULE_S, RULE_W = rule_tables(MAX_ORDER)
+
+
+@inline
+def order_rule(order):
+    """(nodes, weights) of the contact rule of ``order`` (1 to `MAX_ORDER`) from the tables."""
+    return RULE_S[order, :order], RULE_W[order, :order]
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -488,8 +521,14 @@ def track_compaction_affine(m, g, L, B, b, n, kc, kphi, eps, vx, w, side):
     tuple of 9 floats
         The layout of `track_shear_affine` (no Fy, no My dependence).
     """
-    y = 0.5 * B * side
     rc, rp, _ = compaction_linearised(0.5 * m * g, L, b, kc, kphi, n)
+    return compaction_affine_from(rc, rp, B, eps, vx, w, side)
+
+
+@inline
+def compaction_affine_from(rc, rp, B, eps, vx, w, side):
+    """`track_compaction_affine` from the linearisation ``R_c(W0)`` (N) and ``dR_c/dW`` (-) computed once."""
+    y = 0.5 * B * side
     lon = sat(vx - w * y, eps)
     fx0 = -rc * lon
     fxm = -rp * side / B * lon

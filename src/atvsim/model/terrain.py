@@ -1,5 +1,6 @@
-"""Terrain models: firm ground (loads under road wheels, Coulomb friction) and soft
-ground (uniform pressure, resistance coefficients), and how to add your own.
+"""Terrain models: firm ground (loads under road wheels, Coulomb friction), soft
+ground (uniform pressure, resistance coefficients), soils (Janosi-Hanamoto shear and
+Bekker compaction from the belt speeds, `SoilGround`), and how to add your own.
 
 Each terrain is a frozen, keyword-only dataclass, validated at construction,
 with TOML I/O (``kind = "firm"`` or ``"soft"``). The friction law of both is
@@ -20,22 +21,34 @@ compiled code; a user model runs in the Python reference path of
 from __future__ import annotations
 
 import dataclasses
+import json
+import math
 import os
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
 
 from .. import _validate as v
 from ..core import ground as cg
 from ..core import params as P
+from ..core import terra as ct
 from ..errors import ConfigError
 from ..io import read_toml, write_text_atomic
+from .soil import Soil, load_soil, soil_from_dict
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .vehicle import Vehicle
 
 __all__ = [
     "Terrain",
     "FirmGround",
     "SoftGround",
+    "SoilGround",
+    "PRESSURE_MODELS",
+    "SHEAR_FORMS",
     "UnitContact",
     "register_terrain",
     "terrain_from_dict",
@@ -213,7 +226,156 @@ class SoftGround(Terrain):
         return self.eps_steer, self.eps_long
 
 
-_REGISTRY: dict[str, type[Terrain]] = {"firm": FirmGround, "soft": SoftGround}
+#: Normal-load models of `SoilGround` by name, and their core codes.
+PRESSURE_MODELS = {
+    "uniform": ct.PRESSURE_UNIFORM,
+    "linear": ct.PRESSURE_LINEAR,
+    "road-wheels": ct.PRESSURE_ROAD_WHEELS,
+}
+#: Shear-displacement forms of `SoilGround` by name, and their core codes.
+SHEAR_FORMS = {"body": ct.SHEAR_BODY, "ground": ct.SHEAR_GROUND}
+
+
+@dataclass(frozen=True, kw_only=True)
+class SoilGround(Terrain):
+    """A soil: each track's thrust and resistance from its belt speed (Janosi-Hanamoto, Bekker).
+
+    The ground force of every track is the shear stress of the soil integrated over its
+    contact, against the sliding of the belt over the ground, plus the Bekker compaction
+    resistance (`atvsim.core.terra`, docs "Terramechanics"). The tracks are driven through
+    their belts: use it with `TrackSpeedDrive`, `SprocketTorqueDrive` or a `SpeedHold`
+    acting through the belt speeds or the sprocket torques. The vehicle must give each
+    unit's ``track_width`` and ``sprocket_radius`` (and ``track_inertia`` for torque drives).
+
+    Parameters
+    ----------
+    soil : Soil, str or dict
+        The soil, a shipped soil name (`atvsim.model.soil.list_soils`), a soil TOML file or a
+        table in the soil file layout.
+    pressure : str, optional
+        Normal-load model: ``"uniform"`` (default; lateral load transfer only),
+        ``"linear"`` (lateral and pitch transfer, the soft-ground load model) or
+        ``"road-wheels"`` (friction under the road wheels with the firm-ground loads).
+    shear : str, optional
+        Shear displacement in ``"body"`` axes (default) or ``"ground"``-fixed axes (Wong and Chiang).
+    order : int, optional
+        Gauss-Legendre points per piece of the contact integral, 2 to 32 (default 12:
+        halving it moves the forces by less than 0.03 %).
+    regularisation_speed : float, optional
+        Half-width (m/s) of the linear zone of the compaction resistance's direction
+        (default 0.02; the shear law itself needs none).
+    name, source : str, optional
+        Label and citation (default: the soil's).
+    """
+
+    soil: Soil
+    pressure: str = "uniform"
+    shear: str = "body"
+    order: int = ct.DEFAULT_ORDER
+    kind: ClassVar[str] = "soil"
+    core_kind: ClassVar[int | None] = P.TERRAIN_SOIL
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        sl = self.soil
+        if isinstance(sl, dict):
+            sl = soil_from_dict(sl, where="soil")
+        elif isinstance(sl, (str, os.PathLike)):
+            sl = load_soil(sl)
+        elif not isinstance(sl, Soil):
+            raise ConfigError(f"soil = {sl!r}: expected a Soil, a shipped soil name, a soil TOML file or a table")
+        object.__setattr__(self, "soil", sl)
+        if not isinstance(self.pressure, str) or self.pressure not in PRESSURE_MODELS:
+            raise ConfigError(f"pressure = {self.pressure!r}: expected one of {', '.join(PRESSURE_MODELS)}")
+        if not isinstance(self.shear, str) or self.shear not in SHEAR_FORMS:
+            raise ConfigError(f"shear = {self.shear!r}: expected one of {', '.join(SHEAR_FORMS)}")
+        object.__setattr__(self, "order", v.integer("order", self.order, ge=2, le=ct.MAX_ORDER))
+        if not self.name:
+            object.__setattr__(self, "name", sl.name)
+        if not self.source:
+            object.__setattr__(self, "source", sl.source)
+
+    @property
+    def coefficients(self) -> tuple[float, float]:
+        """(0, 0): a soil has no resistance coefficients (its forces come from the belt speeds)."""
+        return 0.0, 0.0
+
+    def unit_forces(
+        self, unit: UnitContact, vx: float, vy: float, w: float, Mx: float, My: float
+    ) -> tuple[float, float, float]:
+        """Not available: the soil force depends on the belt speeds (the compiled core evaluates it)."""
+        raise ConfigError("SoilGround: the track forces depend on the belt speeds; they are evaluated by the "
+                          "compiled core (atvsim.core.terradyn), not by unit_forces")
+
+    def load_margin(self, unit: UnitContact, Mx: float, My: float) -> float:
+        """Smallest normal load over the contact divided by the mean load, for this load model."""
+        return float(ct.min_pressure_margin(PRESSURE_MODELS[self.pressure], unit.mass, unit.gravity,
+                                            unit.contact_length, float(unit.road_wheels), unit.gauge, Mx, My))
+
+    def pack_soil(self, p: np.ndarray, vehicle: Vehicle) -> None:
+        """Write the soil block of the parameter array (`atvsim.core.params`, ``SOIL_*``).
+
+        ``p`` must already hold the vehicle, gravity and the slope (the compaction resistance is
+        linearised about the static track loads under the normal part of gravity).
+        """
+        si = self.soil.si()
+        p[P.SOIL_N], p[P.SOIL_KC], p[P.SOIL_KPHI] = si.n, si.k_c, si.k_phi
+        p[P.SOIL_C], p[P.SOIL_TANPHI], p[P.SOIL_K] = si.c, si.tan_phi, si.K
+        p[P.SOIL_PRESSURE] = PRESSURE_MODELS[self.pressure]
+        p[P.SOIL_SHEAR] = SHEAR_FORMS[self.shear]
+        p[P.SOIL_ORDER] = self.order
+        gn = float(p[P.G]) * math.cos(float(p[P.SLOPE_ANGLE]))
+        for unit, role in enumerate(("front", "rear")):
+            u = getattr(vehicle, role)
+            for fname, why in (("track_width", "the soil's contact area and sinkage"),
+                               ("sprocket_radius", "the sprocket torques")):
+                if getattr(u, fname) is None:
+                    raise ConfigError(f"vehicle {role}.{fname}: not given; SoilGround needs it for {why} "
+                                      "(a vehicle field, m)")
+            b = float(u.track_width)
+            self.soil.bekker_modulus(b)
+            q = unit * P.SOIL_UNIT_STRIDE
+            p[q + P.TRACK_WIDTH1] = b
+            p[q + P.SPROCKET_RADIUS1] = float(u.sprocket_radius)
+            p[q + P.TRACK_INERTIA1] = float(u.track_inertia) if u.track_inertia is not None else 0.0
+            rc, rp, _ = ct.compaction_linearised(0.5 * u.mass * gn, u.contact_length, b, si.k_c, si.k_phi, si.n)
+            p[q + P.COMPACTION_R0_1] = rc
+            p[q + P.COMPACTION_SLOPE1] = rp
+
+    def to_dict(self) -> dict[str, Any]:
+        """The terrain as a dict in the TOML layout: the soil by name if it is a shipped one, else a table."""
+        from .soil import list_soils
+
+        shipped = self.soil.name in list_soils() and load_soil(self.soil.name) == self.soil
+        d: dict[str, Any] = {"kind": self.kind, "soil": self.soil.name if shipped else self.soil.to_dict(),
+                             "pressure": self.pressure, "shear": self.shear, "order": self.order,
+                             "regularisation_speed": self.regularisation_speed}
+        if self.name and self.name != self.soil.name:
+            d["name"] = self.name
+        if self.source and self.source != self.soil.source:
+            d["source"] = self.source
+        return d
+
+    def to_toml(self) -> str:
+        """The terrain as TOML text (a user soil as a ``[soil]`` table)."""
+        d = self.to_dict()
+        lines, tail = [], []
+        for key, val in d.items():
+            if isinstance(val, dict):
+                tail += ["", f"[{key}]"]
+                for k2, v2 in val.items():
+                    if isinstance(v2, dict):
+                        continue
+                    tail.append(f"{k2} = {json.dumps(v2)}")
+                for k2, v2 in val.items():
+                    if isinstance(v2, dict):
+                        tail += ["", f"[{key}.{k2}]"] + [f"{k3} = {json.dumps(v3)}" for k3, v3 in v2.items()]
+            else:
+                lines.append(f"{key} = {json.dumps(val)}")
+        return "\n".join(lines + tail) + "\n"
+
+
+_REGISTRY: dict[str, type[Terrain]] = {"firm": FirmGround, "soft": SoftGround, "soil": SoilGround}
 
 
 def register_terrain(kind: str, cls: type[Terrain]) -> None:

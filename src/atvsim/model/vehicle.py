@@ -68,6 +68,16 @@ class Unit:
         Yaw moment of inertia about the CG, kg m^2 (paper: I_iz). ``None``
         means "not given": :meth:`Vehicle.yaw_inertia` then uses the uniform-box
         assumption ``m (L**2 + B**2) / 12``.
+    track_width : float or None, optional
+        Width b of each track's ground contact, m (> 0, at most the gauge). Needed by the
+        soil model (`atvsim.model.terrain.SoilGround`: Bekker sinkage, cohesion over the
+        area b L); ``None``: not given.
+    sprocket_radius : float or None, optional
+        Pitch radius of the drive sprocket, m (> 0): belt speed = radius x sprocket rate,
+        sprocket torque = radius x thrust. Needed on soil; ``None``: not given.
+    track_inertia : float or None, optional
+        Rotary inertia of sprocket, belt and running gear of one track referred to the
+        sprocket axis, kg m^2 (> 0). Needed by the sprocket-torque drives; ``None``: not given.
     """
 
     mass: float
@@ -76,6 +86,9 @@ class Unit:
     joint_distance: float
     road_wheels: int = 5
     yaw_inertia: float | None = None
+    track_width: float | None = None
+    sprocket_radius: float | None = None
+    track_inertia: float | None = None
 
     def __post_init__(self) -> None:
         s = object.__setattr__
@@ -87,6 +100,14 @@ class Unit:
         if self.yaw_inertia is not None:
             s(self, "yaw_inertia", v.real("yaw_inertia", self.yaw_inertia, gt=0, le=MAX_MASS * MAX_LENGTH**2,
                                           unit="kg m^2"))
+        if self.track_width is not None:
+            s(self, "track_width", v.real("track_width", self.track_width, gt=0, le=MAX_LENGTH, unit="m"))
+        if self.sprocket_radius is not None:
+            s(self, "sprocket_radius", v.real("sprocket_radius", self.sprocket_radius, gt=0, le=MAX_LENGTH,
+                                              unit="m"))
+        if self.track_inertia is not None:
+            s(self, "track_inertia", v.real("track_inertia", self.track_inertia, gt=0,
+                                            le=MAX_MASS * MAX_LENGTH**2, unit="kg m^2"))
 
     def road_wheel_positions(self) -> np.ndarray:
         """Longitudinal positions x_k of the road wheels in the body frame, m.
@@ -120,7 +141,15 @@ _SYMBOLS: dict[str, tuple[str | None, str]] = {
     "n2": ("rear", "road_wheels"),
     "B": (None, "gauge"),
     "hH": (None, "joint_height"),
+    "b1": ("front", "track_width"),
+    "b2": ("rear", "track_width"),
+    "rs1": ("front", "sprocket_radius"),
+    "rs2": ("rear", "sprocket_radius"),
+    "Jt1": ("front", "track_inertia"),
+    "Jt2": ("rear", "track_inertia"),
 }
+#: Symbols that may be left out (not given: None, or a default).
+_OPTIONAL_SYMBOLS = {"n1", "n2", "I1z", "I2z", "b1", "b2", "rs1", "rs2", "Jt1", "Jt2"}
 _SYMBOL_OF = {(u, f): s for s, (u, f) in _SYMBOLS.items()}
 
 
@@ -174,6 +203,11 @@ class Vehicle:
             v.text(name, getattr(self, name))
         # beyond physical sense: a height above MAX_HEIGHT_OVER_GAUGE gauges tips over at a lateral
         # acceleration below g B / (2 h) = g / 8 (rigid-vehicle estimate)
+        for role in ("front", "rear"):
+            b = getattr(self, role).track_width
+            if b is not None and b > self.gauge:
+                raise ConfigError(f"{role}.track_width = {b!r} m is wider than the gauge B = {self.gauge!r} m "
+                                  f"(the left and right tracks would overlap); allowed: up to {self.gauge:g} m")
         limit = MAX_HEIGHT_OVER_GAUGE * self.gauge
         for label, h in (("front.cg_height (h1c)", self.front.cg_height), ("rear.cg_height (h2c)", self.rear.cg_height),
                          ("joint_height (hH)", self.joint_height)):
@@ -191,7 +225,8 @@ class Vehicle:
         ----------
         **symbols
             ``m1, m2, L1H, L2H, L1, L2, h1c, h2c, hH, B`` (required) and
-            ``n1, n2, I1z, I2z`` (optional), in SI units.
+            ``n1, n2, I1z, I2z`` and the track geometry ``b1, b2`` (track widths),
+            ``rs1, rs2`` (sprocket radii), ``Jt1, Jt2`` (track inertias) (optional), in SI units.
 
         Returns
         -------
@@ -202,7 +237,7 @@ class Vehicle:
             raise ConfigError(
                 f"unknown vehicle symbol {unknown[0]!r}; allowed are {', '.join(_SYMBOLS)}"
             )
-        optional = {"n1", "n2", "I1z", "I2z"}
+        optional = _OPTIONAL_SYMBOLS
         missing = [s for s in _SYMBOLS if s not in symbols and s not in optional]
         if missing:
             raise ConfigError(f"missing vehicle symbol {missing[0]!r}")
@@ -278,10 +313,22 @@ class Vehicle:
     n2 = property(lambda self: self.rear.road_wheels, doc="Rear road wheels per side n2.")
     B = property(lambda self: self.gauge, doc="Track gauge B, m.")
     hH = property(lambda self: self.joint_height, doc="Joint height hH, m.")
+    b1 = property(lambda self: self.front.track_width, doc="Front track width b1, m (None: not given).")
+    b2 = property(lambda self: self.rear.track_width, doc="Rear track width b2, m (None: not given).")
+    rs1 = property(lambda self: self.front.sprocket_radius, doc="Front sprocket radius, m (None: not given).")
+    rs2 = property(lambda self: self.rear.sprocket_radius, doc="Rear sprocket radius, m (None: not given).")
+    Jt1 = property(lambda self: self.front.track_inertia, doc="Front track rotary inertia, kg m^2 (None: not given).")
+    Jt2 = property(lambda self: self.rear.track_inertia, doc="Rear track rotary inertia, kg m^2 (None: not given).")
 
     def symbols(self) -> dict[str, float]:
-        """All paper symbols with their values (defaults applied), SI units."""
-        return {s: float(getattr(self, s)) if s not in ("n1", "n2") else getattr(self, s) for s in _SYMBOLS}
+        """All paper symbols with their values (defaults applied), SI units; track geometry only where given."""
+        out: dict[str, float] = {}
+        for s in _SYMBOLS:
+            val = getattr(self, s)
+            if val is None:
+                continue
+            out[s] = val if s in ("n1", "n2") else float(val)
+        return out
 
     def to_array(self) -> np.ndarray:
         """Pack the vehicle into the flat float64 array read by :mod:`atvsim.core`."""

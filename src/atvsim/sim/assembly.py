@@ -26,7 +26,8 @@ from ..core import state as S
 from ..core.kinematics import no_slip_yaw_rate, rear_velocity
 from ..core.slope import normal_gravity
 from ..errors import ConfigError, SimulationError
-from ..model.drivers import PowerDrive, PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
+from ..model.drivers import (PowerDrive, PrescribedSteer, SpeedHold, SprocketTorqueDrive, SteerMoment, SteerServo,
+                             ThrustDrive, TrackSpeedDrive)
 from ..model.events import Event, LiftOff
 from ..model.packing import ControlPacker, PackContext
 from ..model.profiles import Constant, Profile, Table
@@ -54,7 +55,7 @@ FORMULATIONS = ("consistent", "paper")
 #: The separate departures of the paper formulation (all on for ``"paper"``, all off for ``"consistent"``).
 PAPER_OPTIONS = ("centrifugal", "icr_moments", "centrifugal_loads")
 
-DRIVES = (ThrustDrive, SpeedHold, PowerDrive)
+DRIVES = (ThrustDrive, SpeedHold, PowerDrive, TrackSpeedDrive, SprocketTorqueDrive)
 STEERS = (PrescribedSteer, SteerMoment, SteerServo)
 
 
@@ -104,6 +105,9 @@ def model_array(
         if not isinstance(slope, Slope):
             raise ConfigError(f"slope = {slope!r}: expected an atvsim Slope")
         slope.pack(p)
+    pack_soil = getattr(terrain, "pack_soil", None)
+    if pack_soil is not None:  # SoilGround: the soil block, after gravity and the slope it depends on
+        pack_soil(p, vehicle)
     return p
 
 
@@ -207,7 +211,9 @@ class Model:
     terrain : Terrain
         `FirmGround`, `SoftGround` or a user model (a user model runs only
         with the solve_ivp methods).
-    drive : ThrustDrive, SpeedHold or PowerDrive
+    drive : ThrustDrive, SpeedHold, PowerDrive, TrackSpeedDrive or SprocketTorqueDrive
+        On `SoilGround` the tracks are driven through their belts (`TrackSpeedDrive`,
+        `SprocketTorqueDrive`, or a `SpeedHold` acting through the belt speeds or torques).
     steer : PrescribedSteer, SteerMoment or SteerServo
     events : sequence of Event, optional
         Watched conditions (default: a terminal `LiftOff`); one of each kind.
@@ -242,7 +248,16 @@ class Model:
         if not isinstance(terrain, Terrain):
             raise ConfigError(f"terrain = {terrain!r}: expected an atvsim terrain (FirmGround, SoftGround, ...)")
         if not isinstance(drive, DRIVES):
-            raise ConfigError(f"drive = {drive!r}: expected ThrustDrive, SpeedHold or PowerDrive")
+            raise ConfigError(f"drive = {drive!r}: expected ThrustDrive, SpeedHold, PowerDrive, TrackSpeedDrive or "
+                              "SprocketTorqueDrive")
+        belts = bool(getattr(drive, "drives_belts", False))
+        if terrain.core_kind == P.TERRAIN_SOIL and not belts:
+            raise ConfigError(f"drive = {type(drive).__name__} on SoilGround: on soil the thrust comes from the belts' "
+                              "slip; use TrackSpeedDrive, SprocketTorqueDrive or SpeedHold(actuator='belt-speed' or "
+                              "'torque')")
+        if belts and terrain.core_kind != P.TERRAIN_SOIL:
+            raise ConfigError(f"drive = {type(drive).__name__} drives the belts: it needs a SoilGround terrain "
+                              f"(got {type(terrain).__name__}, whose thrusts are inputs)")
         if not isinstance(steer, STEERS):
             raise ConfigError(f"steer = {steer!r}: expected PrescribedSteer, SteerMoment or SteerServo")
         if terrain.regularisation_speed <= 0:
@@ -386,10 +401,18 @@ class Model:
         if x0 is None:
             return x
         if isinstance(x0, Mapping):
+            given = {}
             for name, val in x0.items():
                 if name not in names:
                     raise ConfigError(f"x0: unknown state {name!r}; allowed are {', '.join(names)}")
-                x[names.index(name)] = v.real(f"x0.{name}", val)
+                given[names.index(name)] = v.real(f"x0.{name}", val)
+            for i, val in given.items():
+                x[i] = val
+            init = getattr(self.drive, "initial_states", None)
+            if init is not None:  # the drive's states follow the named ones (belts at zero slip), unless named
+                init(x, self.controls, self.vehicle)
+                for i, val in given.items():
+                    x[i] = val
             return x
         arr = np.asarray(x0, dtype=float)
         if arr.shape != (self.n_state,):
@@ -502,11 +525,15 @@ class Model:
         out = {"states": XE, "inputs": U, "unknowns": Z, "outputs": O, "ok": OK}
         if self.compiled:
             veh = self.vehicle
-            firm = self.params[P.TERRAIN_KIND] == P.TERRAIN_FIRM
+            firm = wheel_loads(self.params)
             nmax = max(veh.front.road_wheels, veh.rear.road_wheels) if firm else 2
             forces = np.zeros((nt, 2, 2, 3))
             loads = np.zeros((nt, 2, 2, nmax))
-            contact_series(p, XE, Z, O[:, co.OUTPUT_NAMES.index("alpha_acc")].copy(), forces, loads)
+            VT = np.zeros((nt, 4))
+            if self.params[P.TERRAIN_KIND] == P.TERRAIN_SOIL:
+                io = co.N_OUTPUT + self.extra_outputs.index("belt_speed_1L")
+                VT = np.ascontiguousarray(O[:, io:io + 4])
+            contact_series(p, XE, Z, O[:, co.OUTPUT_NAMES.index("alpha_acc")].copy(), VT, forces, loads)
             out["forces"], out["loads"] = forces, loads
         return out
 
@@ -540,6 +567,12 @@ class Model:
 _EVENT_TYPES = {cls for cls in Event.__subclasses__()}
 _INPUT_LABELS = (("thrust front-left", S.T1L), ("thrust front-right", S.T1R), ("thrust rear-left", S.T2L),
                  ("thrust rear-right", S.T2R), ("steer moment", S.STEER_MOMENT), ("alpha acceleration", S.DDALPHA))
+
+
+def wheel_loads(p: np.ndarray) -> bool:
+    """Whether the contact loads of the output table are road-wheel loads (firm ground, soil under road wheels)."""
+    kind = p[P.TERRAIN_KIND]
+    return bool(kind == P.TERRAIN_FIRM or (kind == P.TERRAIN_SOIL and p[P.SOIL_PRESSURE] == 2))
 
 
 def named_state(x: np.ndarray) -> str:

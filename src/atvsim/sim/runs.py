@@ -13,8 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core import outputs as co
-from ..core import params as P
-from .assembly import Model
+from .assembly import Model, wheel_loads
 from .results import EventRecord, TimeResponse
 
 __all__ = ["RawRun", "build_response", "response_labels", "split_segments"]
@@ -58,7 +57,7 @@ def response_labels(model: Model) -> tuple[tuple[str, ...], tuple[str, ...], tup
     outs = [*co.OUTPUT_NAMES, *model.extra_outputs]
     if model.compiled:
         veh = model.vehicle
-        firm = model.params[P.TERRAIN_KIND] == P.TERRAIN_FIRM
+        firm = wheel_loads(model.params)
         for k in (1, 2):
             for tag in ("L", "R"):
                 outs += [f"res{k}{tag}_Fx", f"res{k}{tag}_Fy", f"res{k}{tag}_Mz"]
@@ -79,7 +78,7 @@ def output_columns(model: Model, t: np.ndarray, Y: np.ndarray) -> tuple[np.ndarr
         parts.append(table["forces"].reshape(nt, 12))
         veh = model.vehicle
         loads = table["loads"]
-        firm = model.params[P.TERRAIN_KIND] == P.TERRAIN_FIRM
+        firm = wheel_loads(model.params)
         for unit, blk in enumerate((veh.front, veh.rear)):
             for j in range(2):
                 parts.append(loads[:, unit, j, : blk.road_wheels] if firm else loads[:, unit, j, :2])

@@ -1,0 +1,136 @@
+"""The soil contact of the whole vehicle: `atvsim.core.terra` read from the flat parameter array.
+
+On soil (``TERRAIN_SOIL``) each track's ground force is the Janosi-Hanamoto
+shear of `atvsim.core.terra` for its belt speed plus the Bekker compaction
+resistance linearised about the static load, both affine in the unit's load
+moments (Mx, My). This module reads the soil block of the parameter array
+(`atvsim.core.params`, slots ``SOIL_*``, ``TRACK_WIDTH*``, ...) and gives
+
+- `soil_basis`: one unit's ground-force basis (the 9 numbers of
+  `atvsim.core.ground.track_forces_affine` summed over its two tracks) and,
+  per track, the affine shear thrust Fx (for the sprocket and belt equations);
+- `soil_track`: one track's shear force, compaction force and resistance,
+  sinkage and sliding dissipation at solved load moments (outputs);
+- `belt_slip`: the slip convention of the outputs.
+
+The belt speeds come from the input vector (``atvsim.core.state.VT1L`` ...):
+profiles in the track-speed drive, states in the sprocket-torque drive.
+"""
+
+from __future__ import annotations
+
+from . import params as P
+from . import terra as T
+from ._jit import inline
+from .slope import normal_gravity
+
+#: Floats per unit of the per-track thrust part of the ground basis: (Fx0, dFx/dMx, dFx/dMy) left, then right.
+TRACK_BASIS = 6
+
+
+@inline
+def soil_unit(p, unit):
+    """(m, L, n road wheels, track width b, sprocket radius r, track inertia J, R_c(W0), dR_c/dW) of ``unit``."""
+    o = unit * P.UNIT_STRIDE
+    q = unit * P.SOIL_UNIT_STRIDE
+    return (p[o + P.M1], p[o + P.L1], p[o + P.N1], p[q + P.TRACK_WIDTH1], p[q + P.SPROCKET_RADIUS1],
+            p[q + P.TRACK_INERTIA1], p[q + P.COMPACTION_R0_1], p[q + P.COMPACTION_SLOPE1])
+
+
+@inline
+def soil_basis(p, unit, vx, vy, w, vtl, vtr, out, o, ot):
+    """Ground-force basis of ``unit`` on soil into ``out[o:o+9]``, per-track thrust basis into ``out[ot:ot+6]``.
+
+    Parameters
+    ----------
+    p : ndarray
+        Model parameters with the soil block.
+    unit : int
+        0 front, 1 rear.
+    vx, vy, w : float
+        Body velocity (m/s) and yaw rate (rad/s) of the unit (real numbers).
+    vtl, vtr : float
+        Belt speeds of its left and right tracks, m/s.
+    out : ndarray
+        The ground basis: ``out[o:o+3]`` (Fx, Fy, Mz) at Mx = My = 0, ``out[o+3:o+6]`` the
+        derivative in Mx, ``out[o+6:o+9]`` in My (shear plus compaction, both tracks);
+        ``out[ot:ot+3]`` the left track's shear thrust Fx as (F0, dF/dMx, dF/dMy), ``out[ot+3:ot+6]``
+        the right track's.
+    """
+    m, L, nw, b, _, _, rc0, rcp = soil_unit(p, unit)
+    pressure = int(p[P.SOIL_PRESSURE])
+    mode = int(p[P.SOIL_SHEAR])
+    s, ws = T.order_rule(int(p[P.SOIL_ORDER]))
+    g, B, eps = normal_gravity(p), p[P.B], p[P.EPS]
+    c, tp, K = p[P.SOIL_C], p[P.SOIL_TANPHI], p[P.SOIL_K]
+    a = T.track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tp, K, vtl, vx, vy, w, 1.0, s, ws)
+    d = T.track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tp, K, vtr, vx, vy, w, -1.0, s, ws)
+    ca = T.compaction_affine_from(rc0, rcp, B, eps, vx, w, 1.0)
+    cd = T.compaction_affine_from(rc0, rcp, B, eps, vx, w, -1.0)
+    for i in range(9):
+        out[o + i] = a[i] + d[i] + ca[i] + cd[i]
+    out[ot] = a[0]
+    out[ot + 1] = a[3]
+    out[ot + 2] = a[6]
+    out[ot + 3] = d[0]
+    out[ot + 4] = d[3]
+    out[ot + 5] = d[6]
+
+
+@inline
+def soil_track(p, unit, vx, vy, w, vt, side, Mx, My):
+    """One track's soil contact at the load moments (Mx, My) of its unit.
+
+    Returns
+    -------
+    fx, fy, mz : float
+        Shear force on the track (N) and its yaw moment about the CG (N m), body frame.
+    fxc : float
+        Compaction force along x (N; against the track line's motion, regularised sign).
+    rc : float
+        Compaction resistance (N, >= 0 at any load the linearisation is valid for).
+    z : float
+        Bekker sinkage under the track's mean pressure at its load (m).
+    diss : float
+        Power dissipated by the shear stress in the belt's sliding over the soil (W).
+    load : float
+        Normal load of the track (N).
+    """
+    m, L, nw, b, _, _, rc0, rcp = soil_unit(p, unit)
+    pressure = int(p[P.SOIL_PRESSURE])
+    mode = int(p[P.SOIL_SHEAR])
+    s, ws = T.order_rule(int(p[P.SOIL_ORDER]))
+    g, B, eps = normal_gravity(p), p[P.B], p[P.EPS]
+    c, tp, K = p[P.SOIL_C], p[P.SOIL_TANPHI], p[P.SOIL_K]
+    a = T.track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tp, K, vt, vx, vy, w, side, s, ws)
+    fx, fy, mz = T.apply_affine(a, Mx, My)
+    cc = T.compaction_affine_from(rc0, rcp, B, eps, vx, w, side)
+    fxc = cc[0] + Mx * cc[3]
+    load = T.track_load(m, g, B, Mx, side)
+    rc = rc0 + rcp * (load - 0.5 * m * g)
+    z = T.sinkage(load / (b * L), p[P.SOIL_KC], p[P.SOIL_KPHI], p[P.SOIL_N], b)
+    diss = T.track_shear_dissipation(pressure, mode, m, g, L, nw, B, b, c, tp, K, vt, vx, vy, w, side, Mx, My,
+                                     s, ws)
+    return fx, fy, mz, fxc, rc, z, diss, load
+
+
+@inline
+def soil_load_margin(p, unit, Mx, My):
+    """Smallest normal load over the unit's contact divided by the mean, for the soil's load model."""
+    m, L, nw, _, _, _, _, _ = soil_unit(p, unit)
+    return T.min_pressure_margin(int(p[P.SOIL_PRESSURE]), m, normal_gravity(p), L, nw, p[P.B], Mx, My)
+
+
+@inline
+def belt_slip(vt, v):
+    """Slip of a track, ``(vt - v) / max(|vt|, |v|)``; 0 when both are 0.
+
+    ``vt`` the belt speed relative to the body, ``v`` the forward speed of the track line over
+    the ground (m/s). Driving (|vt| >= |v|, same sign) it is the usual ``1 - v / vt`` (0 to 1); in
+    skid (|v| > |vt|, braking) it is ``vt / v - 1`` (0 to -1, -1 for a locked belt), so it stays
+    bounded at a stopped belt.
+    """
+    a = max(abs(vt), abs(v))
+    if a == 0.0:
+        return 0.0
+    return (vt - v) / a
