@@ -12,9 +12,9 @@ Per slip:
 - tractive efficiency ``DP v / P``, P the sprocket power ``sum(F_track vt)``:
   ``(DP / thrust) (1 - i)``; 0 where DP <= 0 (no useful drawbar power).
 
-Track width, sprocket radius and track inertia are not vehicle fields yet;
-the track width is an argument here. `PAPER_MODEL_TRACK_WIDTH` is the value
-assumed for the seed paper's 75 kg units (the paper gives none).
+The track width is the vehicle's (``Unit.track_width``; the shipped presets
+state their assumed values) unless given here. `PAPER_MODEL_TRACK_WIDTH` is the
+value assumed for the seed paper's 75 kg units (the paper gives none).
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ from .. import _validate as v
 from ..core import terra as ct
 from ..errors import ConfigError
 from ..model.soil import Soil, load_soil
+from ..model.terrain import PRESSURE_MODELS
 from ..model.vehicle import Vehicle, load_vehicle
 from ..sim.assembly import STANDARD_GRAVITY
 
@@ -51,12 +52,6 @@ COLUMNS = (
     "tractive_efficiency",
 )
 
-#: Normal-pressure models by name, and their core codes.
-PRESSURE_MODELS = {
-    "uniform": ct.PRESSURE_UNIFORM,
-    "linear": ct.PRESSURE_LINEAR,
-    "road-wheels": ct.PRESSURE_ROAD_WHEELS,
-}
 
 #: Track width assumed for the seed paper's units (0.45 m gauge, 0.5 m contact, 75 kg), m.
 #: An assumption: the paper gives no track width; 0.10 m gives a mean ground pressure of
@@ -98,7 +93,7 @@ def drawbar_curve(
     soil: Soil | str,
     slips: Iterable[float] | np.ndarray | str,
     *,
-    track_width: float | tuple[float, float],
+    track_width: float | tuple[float, float] | None = None,
     pressure: str = "uniform",
     gravity: float = STANDARD_GRAVITY,
     order: int = ct.DEFAULT_ORDER,
@@ -113,9 +108,9 @@ def drawbar_curve(
         The soil, or a shipped soil name or TOML file.
     slips : sequence of float or str
         Slips ``1 - v / vt`` from -1 to 1 (a string ``START:STOP:N`` is parsed by `parse_slips`).
-    track_width : float or (float, float)
-        Track width b of both units, or (front, rear), m; at most the gauge. Not a
-        vehicle field yet (see `PAPER_MODEL_TRACK_WIDTH` for the paper's model).
+    track_width : float or (float, float), optional
+        Track width b of both units, or (front, rear), m; at most the gauge. Default: the
+        vehicle's ``track_width`` of each unit (an error names the unit if it is not given).
     pressure : str, optional
         Normal-pressure model: ``"uniform"`` (default), ``"linear"`` (the same at
         static loads) or ``"road-wheels"`` (friction concentrated under the road wheels).
@@ -147,6 +142,12 @@ def drawbar_curve(
     kind = PRESSURE_MODELS[pressure]
     g = v.real("gravity", gravity, gt=0, le=100.0, unit="m/s^2")
     order = v.integer("order", order, ge=2, le=64)
+    if track_width is None:
+        for role in ("front", "rear"):
+            if getattr(veh, role).track_width is None:
+                raise ConfigError(f"vehicle {role}.track_width: not given; the drawbar curve needs "
+                                  "each unit's track width (a vehicle field, or the track_width argument), m")
+        track_width = (float(veh.front.track_width), float(veh.rear.track_width))  # type: ignore[arg-type]
     widths = _widths(track_width, veh.gauge)
     si = sl.si()
     for b in widths:

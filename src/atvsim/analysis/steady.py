@@ -18,6 +18,14 @@ i.e. braking to hold the speed).
 :func:`skid_steer_turn` turns the same vehicle with the joint locked straight
 (alpha = 0) by a left/right thrust difference, for the articulated-vs-skid
 power comparison.
+
+On a soil (`atvsim.model.terrain.SoilGround`) the thrusts are the soil's shear
+for the belts' slip: the rule is then a belt-speed rule
+(`atvsim.analysis.soilsteady.BeltRule`: equal belt speeds, a given ratio, the
+no-slip ratio, or equal sprocket torques), the unknowns are v1y, w and the belt
+speeds, and the result also gives the slips, sprocket torques and powers and the
+sinkages (reasons for no steady state there: ``"lift-off"``, ``"traction limit"``,
+``"diverged"``); skid steering turns with a left/right belt-speed difference.
 """
 
 from __future__ import annotations
@@ -38,10 +46,11 @@ from ..core.kinematics import no_slip_yaw_rate, rear_velocity, steady_radii
 from ..errors import ConfigError
 from ..model.drivers import PrescribedSteer, SpeedHold, ThrustDrive, ThrustSplit
 from ..model.events import LiftOff
-from ..model.terrain import Terrain
+from ..model.terrain import SoilGround, Terrain
 from ..model.vehicle import Vehicle
 from ..sim.assembly import STANDARD_GRAVITY, Model
 from ..sim.simulation import simulate
+from . import soilsteady as ss
 from .kinematics import check_alpha
 
 __all__ = ["SteadyState", "steady_turn", "steady_sweep", "skid_steer_turn", "skid_comparison", "STEADY_COLUMNS", "parse_rule"]
@@ -55,6 +64,8 @@ STEADY_COLUMNS = (
     "slip_angle_11_rad", "slip_angle_12_rad", "slip_angle_21_rad", "slip_angle_22_rad",
     "energy_per_m_J_m", "iterations",
 )
+#: The extra columns of :func:`steady_sweep` on soil (after `STEADY_COLUMNS`; paper naming 11, 12, 21, 22).
+SOIL_STEADY_COLUMNS = ss.SOIL_STEADY_COLUMNS
 
 
 @dataclass(frozen=True)
@@ -62,8 +73,14 @@ class SteadyState:
     """One steady operating point (SI units; signed quantities, left/right tracks).
 
     ``converged`` is False when no steady state was found; ``reason`` says why
-    (``"lift-off"``, ``"diverged"``, ``"thrust sign"``) and the numbers are those
-    of the last iterate (for lift-off: the solution that would need a negative load).
+    (``"lift-off"``, ``"diverged"``, ``"thrust sign"``, on soil ``"traction limit"``) and
+    the numbers are those of the last iterate (for lift-off: the solution that would need
+    a negative load).
+
+    On soil ``thrusts`` are the shear thrusts, ``power`` the total sprocket power, and the
+    soil fields are set (left/right tracks, front first): ``belt_speeds`` (m/s), ``slips``,
+    ``sprocket_torques`` (N m), ``sprocket_powers`` (W), ``sinkages`` (m), and the
+    ``sliding_power`` and ``compaction_power`` (W); elsewhere they are None / NaN.
     """
 
     alpha: float
@@ -89,6 +106,13 @@ class SteadyState:
     energy_per_m: float
     iterations: int
     residual: float
+    belt_speeds: tuple[float, float, float, float] | None = None
+    slips: tuple[float, float, float, float] | None = None
+    sprocket_torques: tuple[float, float, float, float] | None = None
+    sprocket_powers: tuple[float, float, float, float] | None = None
+    sinkages: tuple[float, float, float, float] | None = None
+    sliding_power: float = math.nan
+    compaction_power: float = math.nan
 
     def state_vector(self) -> np.ndarray:
         """The state (:data:`atvsim.core.state.STATE_NAMES`) of this turn, at the origin."""
@@ -176,10 +200,16 @@ def _newton(F: Any, y0: np.ndarray, scale: np.ndarray, tol: float, max_iter: int
 
 def _finish(prob: _Problem, alpha: float, speed: float, v1y: float, w: float, thrusts: Sequence[float],
             ok: bool, it: int, res: float, total: float | None) -> SteadyState:
-    veh = prob.vehicle
     x = _state(alpha, speed, v1y, w)
     z, u = prob.solve(x, thrusts)
     load_margin = float(cd.min_load_margin(prob.p, x, z, S.MODE_PRESCRIBED, u))
+    return _assemble(prob.vehicle, alpha, speed, v1y, w, thrusts, float(z[S.DDALPHA_OR_M]),
+                     (float(z[S.JOINT_FX]), float(z[S.JOINT_FY])), load_margin, ok, it, res, total)
+
+
+def _assemble(veh: Vehicle, alpha: float, speed: float, v1y: float, w: float, thrusts: Sequence[float],
+              steer_moment: float, joint_force: tuple[float, float], load_margin: float, ok: bool, it: int,
+              res: float, total: float | None) -> SteadyState:
     v2x, v2y, w2 = rear_velocity(speed, v1y, w, alpha, 0.0, veh.L1H, veh.L2H)
     v1 = math.hypot(speed, v1y)
     v2 = math.hypot(v2x, v2y)
@@ -201,8 +231,8 @@ def _finish(prob: _Problem, alpha: float, speed: float, v1y: float, w: float, th
 
     return SteadyState(
         alpha=alpha, speed=speed, converged=ok, reason=reason, v1y=v1y, yaw_rate=w,
-        thrusts=tuple(float(t) for t in thrusts), steer_moment=float(z[S.DDALPHA_OR_M]),  # type: ignore[arg-type]
-        joint_force=(float(z[S.JOINT_FX]), float(z[S.JOINT_FY])), R1=ratio(v1, w), R2=ratio(v2, w2), R1_kin=float(R1k), R2_kin=float(R2k),
+        thrusts=tuple(float(t) for t in thrusts), steer_moment=steer_moment,  # type: ignore[arg-type]
+        joint_force=joint_force, R1=ratio(v1, w), R2=ratio(v2, w2), R1_kin=float(R1k), R2_kin=float(R2k),
         D1=ratio(-v1y, w) if w else 0.0, D2=ratio(-v2y, w) if w else 0.0,
         beta1=math.atan2(v1y, speed), beta2=math.atan2(v2y, v2x), min_load_margin=load_margin,
         slip_angles=slip, power=power, energy_per_m=power / v1 if v1 > 0 else math.inf,
@@ -216,7 +246,7 @@ def steady_turn(
     alpha: float,
     speed: float,
     *,
-    rule: ThrustSplit | None = None,
+    rule: ThrustSplit | ss.BeltRule | str | None = None,
     guess: SteadyState | None = None,
     gravity: float = STANDARD_GRAVITY,
     tol: float = 1e-10,
@@ -228,12 +258,14 @@ def steady_turn(
     Parameters
     ----------
     vehicle, terrain
+        On a `SoilGround` the tracks are driven through their belts (module docstring).
     alpha : float
         Articulation angle, rad (inside (-pi, pi), short of the jack-knife angle).
     speed : float
         Front CG forward speed v1x, m/s (> 0).
-    rule : ThrustSplit, optional
-        How the total thrust is shared (default: equally).
+    rule : ThrustSplit, BeltRule or str, optional
+        How the total thrust is shared (default: equally); on soil a belt-speed rule
+        (`atvsim.analysis.soilsteady.BeltRule` or its text, default equal belt speeds).
     guess : SteadyState, optional
         Starting point (continuation); default: the no-slip kinematic turn.
     tol : float, optional
@@ -247,6 +279,12 @@ def steady_turn(
     """
     alpha = float(check_alpha(vehicle, alpha))
     speed = v.real("speed", speed, gt=0, le=100, unit="m/s")
+    if isinstance(terrain, SoilGround):
+        return _soil_turn(vehicle, terrain, alpha, speed, _belt_rule(rule), guess, gravity, tol, max_iter,
+                          formulation)
+    if not (rule is None or isinstance(rule, ThrustSplit)):
+        raise ConfigError(f"rule = {rule!r}: on {type(terrain).__name__} the rule is a thrust split "
+                          "(equal, or front_share=F[,differential=D]); belt-speed rules are for SoilGround")
     rule = rule or ThrustSplit()
     prob = _Problem(vehicle, terrain, gravity, formulation)
 
@@ -317,11 +355,14 @@ def steady_sweep(
     alphas: Sequence[float] | np.ndarray,
     speeds: Sequence[float] | np.ndarray = (1.0,),
     *,
-    rule: ThrustSplit | None = None,
+    rule: ThrustSplit | ss.BeltRule | str | None = None,
     gravity: float = STANDARD_GRAVITY,
     formulation: str = "consistent",
 ) -> pd.DataFrame:
     """Steady turns over a grid of angles and speeds, by continuation, as a table.
+
+    On soil ``rule`` is a belt-speed rule (see `steady_turn`) and the table has the
+    columns `SOIL_STEADY_COLUMNS` after `STEADY_COLUMNS`.
 
     For each speed the angles are solved in order of increasing |alpha| from
     the one closest to zero (each solution seeds the next); the first angle of
@@ -338,6 +379,9 @@ def steady_sweep(
     if a.size == 0 or sp.size == 0:
         raise ConfigError("steady_sweep: give at least one angle and one speed")
     check_alpha(vehicle, a)
+    soil = isinstance(terrain, SoilGround)
+    if soil:
+        rule = _belt_rule(rule)
     rows = []
     seed_first: SteadyState | None = None
     order = np.argsort(np.abs(a), kind="stable")
@@ -358,7 +402,7 @@ def steady_sweep(
                 last_good[sign] = st
         seed_first = results[int(order[0])]
         rows += [_row(results[i]) for i in range(a.size)]
-    return pd.DataFrame(rows, columns=list(STEADY_COLUMNS))
+    return pd.DataFrame(rows, columns=list(STEADY_COLUMNS) + (list(SOIL_STEADY_COLUMNS) if soil else []))
 
 
 def _row(st: SteadyState) -> dict[str, Any]:
@@ -376,7 +420,24 @@ def _row(st: SteadyState) -> dict[str, Any]:
         "joint_Fx_N": st.joint_force[0], "joint_Fy_N": st.joint_force[1], "min_load_margin": st.min_load_margin,
         "slip_angle_11_rad": slips[0], "slip_angle_12_rad": slips[1], "slip_angle_21_rad": slips[2],
         "slip_angle_22_rad": slips[3], "energy_per_m_J_m": st.energy_per_m, "iterations": st.iterations,
+        **_soil_row(st),
     }
+
+
+def _soil_row(st: SteadyState) -> dict[str, Any]:
+    if st.belt_speeds is None:
+        return {}
+    out: dict[str, Any] = {}
+    for q, unit, vals in (("belt_speed", "_m_s", st.belt_speeds), ("slip", "", st.slips),
+                          ("sprocket_torque", "_Nm", st.sprocket_torques), ("sprocket_power", "_W", st.sprocket_powers),
+                          ("sinkage", "_m", st.sinkages)):
+        for k, val in zip(("11", "12", "21", "22"), ss.paper_order(vals, st.alpha)):  # type: ignore[arg-type]
+            out[f"{q}_{k}{unit}"] = val
+    out["max_abs_slip"] = max(abs(x) for x in st.slips)  # type: ignore[union-attr]
+    out["max_abs_sprocket_torque_Nm"] = max(abs(x) for x in st.sprocket_torques)  # type: ignore[union-attr]
+    out["sliding_power_W"] = st.sliding_power
+    out["compaction_power_W"] = st.compaction_power
+    return out
 
 
 def skid_steer_turn(
@@ -396,10 +457,14 @@ def skid_steer_turn(
     the unknowns v1y, w, T, dF make the accelerations vanish with the front CG
     on a circle of ``radius`` (m, > 0: a left turn) at forward speed ``speed``.
     A negative thrust is a braking track (its power counts negative: ideal
-    regeneration).
+    regeneration). On soil the two left belts run at one speed and the two right
+    belts at another (the unknowns are v1y, w and the two belt speeds; ``guess``
+    is (v1y, w, left belt speed, right belt speed)).
     """
     radius = v.real("radius", radius, gt=0, unit="m")
     speed = v.real("speed", speed, gt=0, le=100, unit="m/s")
+    if isinstance(terrain, SoilGround):
+        return _soil_skid(vehicle, terrain, radius, speed, guess, gravity, tol, max_iter)
     prob = _Problem(vehicle, terrain, gravity)
 
     def thrusts(y: np.ndarray) -> tuple[float, float, float, float]:
@@ -419,31 +484,187 @@ def skid_steer_turn(
     return _finish(prob, 0.0, speed, y[0], y[1], thrusts(y), ok, it, res, y[2])
 
 
+#: Extra columns of `skid_comparison` on soil.
+SOIL_SKID_COLUMNS = ("max_abs_slip_articulated", "max_abs_slip_skid", "max_abs_torque_articulated_Nm",
+                     "max_abs_torque_skid_Nm", "mean_abs_slip_articulated", "mean_abs_slip_skid")
+
+
 def skid_comparison(
     vehicle: Vehicle, terrain: Terrain, alphas: Sequence[float] | np.ndarray, speed: float = 1.0,
-    *, gravity: float = STANDARD_GRAVITY,
+    *, gravity: float = STANDARD_GRAVITY, rule: ss.BeltRule | str | None = None,
 ) -> pd.DataFrame:
     """Articulated vs skid steering at the same radius and speed.
 
-    For each alpha the articulated steady turn (equal thrusts) gives the front
-    CG radius R1; the same vehicle with the joint locked straight is then
-    skid-steered onto that radius. Columns: ``alpha_rad``, ``R1_m``,
-    ``power_articulated_W``, ``power_skid_W``, ``power_ratio_skid_over_articulated``,
-    ``converged_articulated``, ``converged_skid``.
+    For each alpha the articulated steady turn (equal thrusts; on soil the belt-speed
+    ``rule``, default equal belt speeds) gives the front CG radius R1; the same vehicle
+    with the joint locked straight is then skid-steered onto that radius. Columns:
+    ``alpha_rad``, ``R1_m``, ``power_articulated_W``, ``power_skid_W``,
+    ``power_ratio_skid_over_articulated``, ``converged_articulated``, ``converged_skid``;
+    on soil (powers are sprocket powers) also `SOIL_SKID_COLUMNS`: the largest and the
+    mean |slip| of the four tracks and the largest |sprocket torque| of each way of steering.
     """
-    art = steady_sweep(vehicle, terrain, alphas, [speed], gravity=gravity)
+    soil = isinstance(terrain, SoilGround)
+    if soil:
+        art_states = _sweep_states(vehicle, terrain, alphas, speed, _belt_rule(rule), gravity)
+    else:
+        if rule is not None:
+            raise ConfigError("skid_comparison: rule is for SoilGround only")
+        art = steady_sweep(vehicle, terrain, alphas, [speed], gravity=gravity)
     rows = []
-    guess = None
-    for _, r in art.iterrows():
-        if not r.converged or not math.isfinite(r.R1_m):
-            rows.append((r.alpha_rad, r.R1_m, r.power_W, math.nan, math.nan, bool(r.converged), False))
+    guess: Any = None
+    it = art_states if soil else [r for _, r in art.iterrows()]
+    for r in it:
+        if soil:
+            conv, R1, pw = r.converged, abs(r.R1), r.power
+        else:
+            conv, R1, pw = bool(r.converged), r.R1_m, r.power_W
+        alpha = r.alpha if soil else r.alpha_rad
+        extra: tuple[float, ...] = ()
+        if not conv or not math.isfinite(R1):
+            if soil:
+                extra = (max(abs(x) for x in r.slips), math.nan, max(abs(x) for x in r.sprocket_torques), math.nan,
+                         float(np.mean(np.abs(r.slips))), math.nan)
+            rows.append((alpha, R1, pw, math.nan, math.nan, bool(conv), False, *extra))
             continue
-        sk = skid_steer_turn(vehicle, terrain, float(r.R1_m), speed, guess=guess, gravity=gravity)
+        sk = skid_steer_turn(vehicle, terrain, float(R1), speed, guess=guess, gravity=gravity)
         if sk.converged:
-            guess = (sk.v1y, sk.yaw_rate, sum(sk.thrusts), sk.thrusts[1] - sk.thrusts[0])
-        ratio = sk.power / r.power_W if sk.converged else math.nan
-        rows.append((r.alpha_rad, r.R1_m, r.power_W, sk.power if sk.converged else math.nan, ratio,
-                     bool(r.converged), sk.converged))
-    return pd.DataFrame(rows, columns=["alpha_rad", "R1_m", "power_articulated_W", "power_skid_W",
-                                       "power_ratio_skid_over_articulated", "converged_articulated",
-                                       "converged_skid"])
+            guess = ((sk.v1y, sk.yaw_rate, sk.belt_speeds[0], sk.belt_speeds[1]) if soil  # type: ignore[index]
+                     else (sk.v1y, sk.yaw_rate, sum(sk.thrusts), sk.thrusts[1] - sk.thrusts[0]))
+        ratio = sk.power / pw if sk.converged else math.nan
+        if soil:
+            ok = sk.converged
+            extra = (max(abs(x) for x in r.slips), max(abs(x) for x in sk.slips) if ok else math.nan,  # type: ignore
+                     max(abs(x) for x in r.sprocket_torques),
+                     max(abs(x) for x in sk.sprocket_torques) if ok else math.nan,  # type: ignore[union-attr]
+                     float(np.mean(np.abs(r.slips))), float(np.mean(np.abs(sk.slips))) if ok else math.nan)
+        rows.append((alpha, R1, pw, sk.power if sk.converged else math.nan, ratio, bool(conv), sk.converged, *extra))
+    cols = ["alpha_rad", "R1_m", "power_articulated_W", "power_skid_W", "power_ratio_skid_over_articulated",
+            "converged_articulated", "converged_skid"]
+    return pd.DataFrame(rows, columns=cols + (list(SOIL_SKID_COLUMNS) if soil else []))
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# soil: the belt speeds by a rule
+# ---------------------------------------------------------------------------------------------------------------
+
+def _belt_rule(rule: Any) -> ss.BeltRule:
+    if rule is None:
+        return ss.BeltRule()
+    if isinstance(rule, ss.BeltRule):
+        return rule
+    if isinstance(rule, str):
+        return ss.parse_belt_rule(rule)
+    raise ConfigError(f"rule = {rule!r}: on SoilGround the rule is a belt-speed rule (equal, kinematic, "
+                      "equal-torque or ratio=FL:FR:RL:RR)")
+
+
+def _sweep_states(vehicle: Vehicle, terrain: SoilGround, alphas: Sequence[float] | np.ndarray, speed: float,
+                  rule: ss.BeltRule, gravity: float) -> list[SteadyState]:
+    """Steady turns on soil at one speed over ``alphas`` (continuation from the smallest |alpha|)."""
+    a = np.asarray(alphas, dtype=float).ravel()
+    if a.size == 0:
+        raise ConfigError("skid_comparison: give at least one angle")
+    check_alpha(vehicle, a)
+    out: dict[int, SteadyState] = {}
+    last: dict[float, SteadyState] = {}
+    for idx in np.argsort(np.abs(a), kind="stable"):
+        sign = 1.0 if a[idx] >= 0 else -1.0
+        st = steady_turn(vehicle, terrain, float(a[idx]), speed, rule=rule, guess=last.get(sign), gravity=gravity)
+        out[int(idx)] = st
+        if st.converged:
+            last[sign] = st
+    return [out[i] for i in range(a.size)]
+
+
+def _soil_finish(prob: ss.SoilProblem, alpha: float, speed: float, v1y: float, w: float, vt: Sequence[float],
+                 ok: bool, it: int, res: float) -> SteadyState:
+    x = ss.state(alpha, speed, v1y, w)
+    z, u = prob.solve(x, vt)
+    fields = ss.soil_fields(prob, x, vt)
+    st = _assemble(prob.vehicle, alpha, speed, v1y, w, fields["thrusts"], fields["steer_moment"],
+                   (float(z[S.JOINT_FX]), float(z[S.JOINT_FY])), fields["load_margin"], ok, it, res, None)
+    slip = max(abs(s) for s in fields["slips"])
+    if not ok:
+        reason = "traction limit" if slip > 0.8 else "diverged"
+    elif fields["load_margin"] < 0:
+        reason = "lift-off"
+    elif slip >= ss.TRACTION_LIMIT_SLIP:
+        reason = "traction limit"
+    else:
+        reason = ""
+    return ss.with_soil(st, fields, reason, reason == "")
+
+
+def _soil_turn(vehicle: Vehicle, terrain: SoilGround, alpha: float, speed: float, rule: ss.BeltRule,
+               guess: SteadyState | None, gravity: float, tol: float, max_iter: int,
+               formulation: str) -> SteadyState:
+    prob = ss.SoilProblem(vehicle, terrain, gravity, formulation)
+    mg = (vehicle.m1 + vehicle.m2) * gravity
+    L1 = vehicle.L1
+    w_kin = float(no_slip_yaw_rate(speed, alpha, 0.0, vehicle.L1H, vehicle.L2H))
+    torque = rule.kind == "equal-torque"
+    radii = np.array([vehicle.rs1, vehicle.rs1, vehicle.rs2, vehicle.rs2], dtype=float)
+    kin = ss.BeltRule(kind="kinematic").factors(vehicle, alpha)
+    fac = np.array(rule.factors(vehicle, alpha))
+
+    def belts(y: np.ndarray) -> np.ndarray:
+        return y[2:6] if torque else y[2] * fac
+
+    def F(y: np.ndarray) -> np.ndarray:
+        x = ss.state(alpha, speed, y[0], y[1])
+        z, u = prob.solve(x, belts(y))
+        r = [z[S.DV1X], z[S.DV1Y], z[S.DW1] * L1]
+        if torque:
+            T = prob.thrusts(x, u, z) * radii
+            r += [(T[k] - T[0]) / (mg * radii[0]) for k in (1, 2, 3)]
+        return np.array(r)
+
+    seeds = []
+    if guess is not None and guess.belt_speeds is not None and guess.speed > 0:
+        w_prev = float(no_slip_yaw_rate(guess.speed, guess.alpha, 0.0, vehicle.L1H, vehicle.L2H))
+        k = w_kin / w_prev if w_prev != 0 else 1.0
+        vt_prev = np.array(guess.belt_speeds) * speed / guess.speed
+        tail = vt_prev if torque else [float(np.mean(vt_prev / np.array(rule.factors(vehicle, guess.alpha))))]
+        seeds.append(np.array([guess.v1y * k, guess.yaw_rate * k if w_prev != 0 else w_kin, *tail]))
+    seeds.append(np.array([0.0, w_kin, *(speed * 1.02 * np.array(kin) if torque else [speed * 1.02])]))
+    scale = np.ones(6 if torque else 3)
+    fallback: SteadyState | None = None
+    for y0 in seeds:
+        st = _soil_attempt(prob, F, belts, alpha, speed, y0, scale, tol, max_iter)
+        if st.converged:
+            return st
+        fallback = st if fallback is None or fallback.reason == "diverged" else fallback
+    y0r, lifted = ss.relax(vehicle, terrain, alpha, speed, rule, gravity, formulation, RELAX_TIME)
+    if y0r is None:
+        assert fallback is not None
+        return dataclasses.replace(fallback, reason="lift-off") if lifted and fallback.reason == "diverged" \
+            else fallback
+    y0 = y0r if torque else np.array([y0r[0], y0r[1], float(np.mean(y0r[2:6] / fac))])
+    st = _soil_attempt(prob, F, belts, alpha, speed, y0, scale, tol, max_iter)
+    return st if st.converged or fallback is None or st.reason != "diverged" else fallback
+
+
+def _soil_attempt(prob: ss.SoilProblem, F: Any, belts: Any, alpha: float, speed: float, y0: np.ndarray,
+                  scale: np.ndarray, tol: float, max_iter: int) -> SteadyState:
+    try:
+        y, ok, it, res = ss.newton(F, y0, scale, tol, max_iter)
+    except FloatingPointError:
+        y, ok, it, res = y0, False, 0, math.inf
+    return _soil_finish(prob, alpha, speed, y[0], y[1], belts(y), ok, it, res)
+
+
+def _soil_skid(vehicle: Vehicle, terrain: SoilGround, radius: float, speed: float, guess: Any, gravity: float,
+               tol: float, max_iter: int) -> SteadyState:
+    prob = ss.SoilProblem(vehicle, terrain, gravity)
+    L1, hb = vehicle.L1, 0.5 * vehicle.B
+
+    def belts(y: np.ndarray) -> tuple[float, float, float, float]:
+        return (y[2], y[3], y[2], y[3])
+
+    def F(y: np.ndarray) -> np.ndarray:
+        z, _ = prob.solve(ss.state(0.0, speed, y[0], y[1]), belts(y))
+        return np.array([z[S.DV1X], z[S.DV1Y], z[S.DW1] * L1, (math.hypot(speed, y[0]) - radius * y[1]) / radius])
+
+    w0 = speed / radius
+    y0 = np.array(guess if guess is not None else (0.0, w0, (speed - w0 * hb) * 1.02, (speed + w0 * hb) * 1.02))
+    return _soil_attempt(prob, F, belts, 0.0, speed, y0, np.ones(4), tol, max_iter)

@@ -14,13 +14,13 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import ConfigError, OutputExistsError, SimulationError
-from . import kinematics, paper, path, presets, reproduce, simulate, steady, sweep
+from . import drawbar, kinematics, paper, path, presets, reproduce, simulate, soils, steady, sweep
 from ._common import Parser
 
 __all__ = ["main", "COMMANDS"]
 
 #: The command modules, in the order of ``atvsim --help``.
-COMMANDS = (kinematics, path, reproduce, simulate, steady, sweep, paper, presets)
+COMMANDS = (kinematics, path, reproduce, simulate, steady, sweep, drawbar, soils, paper, presets)
 
 
 def parser() -> argparse.ArgumentParser:

@@ -17,12 +17,22 @@ def register(sub: Any) -> None:
                         description="Steady turns (constant alpha and speed, zero accelerations): radii with slip "
                         "and without, ICR offsets, yaw rate, thrusts (paper naming: F11d front inside, F12d front "
                         "outside, F21d rear inside, F22d rear outside; inside = left for alpha >= 0), steer moment, "
-                        "power. Rows with converged = False name the reason (lift-off, diverged, thrust sign).")
+                        "power. Rows with converged = False name the reason (lift-off, diverged, thrust sign). "
+                        "With --soil the tracks are driven through their belts by --track-speed-rule and the "
+                        "table adds the belt speeds, slips, sprocket torques and powers and the sinkages "
+                        "(power = sprocket power; reason traction limit where the soil cannot carry the turn).")
     st.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
     st.add_argument("--terrain", default="firm", help="firm, soft, paper-soft or a terrain TOML file (default firm)")
     st.add_argument("--alpha", required=True, help="START:STOP:N in rad, or one angle")
     st.add_argument("--speed", default="1.0", help="front forward speed(s), m/s: V or V1,V2,... (default 1)")
     st.add_argument("--rule", default="equal", help="thrust rule: equal, or front_share=F[,differential=D]")
+    st.add_argument("--soil", help="a shipped soil (see atvsim soils) or a soil TOML file: the tracks are then "
+                    "driven through their belts (replaces --terrain and --rule)")
+    st.add_argument("--track-speed-rule", default="equal",
+                    help="with --soil: equal (belt speeds), kinematic (the no-slip ratio), equal-torque, or "
+                    "ratio=FL:FR:RL:RR (default equal)")
+    st.add_argument("--pressure", choices=("uniform", "linear", "road-wheels"), default="uniform",
+                    help="with --soil: normal-load model (default uniform)")
     st.add_argument("--formulation", choices=FORMULATIONS, default="consistent",
                     help="consistent Newton-Euler (default) or the paper's (26)-(33) as printed")
     st.add_argument("--format", choices=("csv", "json"), default="csv")
@@ -38,12 +48,24 @@ def cmd_steady(args: argparse.Namespace) -> int:
     from ..model.terrain import load_terrain
 
     veh = vehicle(args.vehicle)
-    terrain = load_terrain(args.terrain)
     speeds = [speed_value(s) for s in args.speed.split(",")]
     for s in speeds:
         if s <= 0:
             raise ConfigError(f"--speed {args.speed!r}: steady turning needs speeds > 0 m/s")
-    rule = parse_rule(args.rule)
+    rule: Any
+    if args.soil:
+        from ..analysis.soilsteady import parse_belt_rule
+        from ..model.terrain import SoilGround
+
+        terrain: Any = SoilGround(soil=args.soil, pressure=args.pressure)
+        rule = parse_belt_rule(args.track_speed_rule)
+    else:
+        for flag, val, default in (("--track-speed-rule", args.track_speed_rule, "equal"),
+                                   ("--pressure", args.pressure, "uniform")):
+            if val != default:
+                raise ConfigError(f"{flag} {val!r}: only with --soil")
+        terrain = load_terrain(args.terrain)
+        rule = parse_rule(args.rule)
     if args.plot:
         check_writable(args.plot, force=args.force)
     table = steady_sweep(veh, terrain, alpha_grid(args.alpha), speeds, rule=rule, formulation=args.formulation)

@@ -522,3 +522,22 @@ def unified_form(p, x):
     T = -(r00[R] - Sm @ r00[E])
     Bm = -(K[R, :] - Sm @ K[E, :])
     return A, T, Bm
+
+
+@jit
+def soil_track_thrusts(p, x, u, mode, z, out):
+    """Shear thrust F_x (N) of the four tracks (front-left, front-right, rear-left, rear-right) at a solved point.
+
+    ``x`` the effective state, ``u`` the inputs (belt speeds), ``z`` the solved unknowns of
+    `solve_unknowns`; soil only (`atvsim.core.terradyn.soil_track` at the solved load moments).
+    """
+    dda = u[S.DDALPHA] if mode == S.MODE_PRESCRIBED else z[S.DDALPHA_OR_M]
+    mx1, my1, mx2, my2, _, _, _, _ = load_moments_at(p, x, z[S.DV1X], z[S.DV1Y], z[S.DW1], dda,
+                                                     z[S.JOINT_FX], z[S.JOINT_FY])
+    v2x, v2y, w2 = rear_velocity(x[S.V1X], x[S.V1Y], x[S.W1], x[S.ALPHA], x[S.DALPHA], p[P.L1H], p[P.L2H])
+    for k in range(4):
+        side = 1.0 if k % 2 == 0 else -1.0
+        if k < 2:
+            out[k] = soil_track(p, 0, x[S.V1X], x[S.V1Y], x[S.W1], u[S.VT1L + k], side, mx1, my1)[0]
+        else:
+            out[k] = soil_track(p, 1, v2x, v2y, w2, u[S.VT1L + k], side, mx2, my2)[0]

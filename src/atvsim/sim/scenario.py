@@ -10,9 +10,9 @@ Layout (every key is checked; unknown keys are rejected with their name)::
     rtol = 1e-6                     # also atol, step, first_step, max_step, max_steps: SolverOptions
     formulation = "consistent"      # or "paper": the paper's (26)-(33) as printed
 
-    [drive]                         # kind = "speed-hold" | "thrust"
-    kind = "speed-hold"
-    speed = 1.0
+    [drive]                         # kind = "speed-hold" | "thrust" | "power" | "track-speed" | "torque"
+    kind = "speed-hold"             # on a soil terrain (kind = "soil"): actuator = "belt-speed" or "torque",
+    speed = 1.0                     # or kind = "track-speed" (belt speeds, m/s) / "torque" (N m)
 
     [steer]                         # mode = "prescribed" | "moment" | "servo"
     mode = "prescribed"
@@ -138,6 +138,10 @@ def _vehicle(data: Any, base: Path, where: str) -> Vehicle:
 
 
 def _terrain(data: Any, base: Path, where: str) -> Terrain:
+    if isinstance(data, dict) and isinstance(data.get("soil"), str):  # a soil file relative to the scenario
+        sl = data["soil"]
+        if (sl.endswith(".toml") or os.sep in sl) and not os.path.isabs(sl):
+            data = {**data, "soil": str(base / sl)}
     if isinstance(data, str):
         return load_terrain(base / data if (data.endswith(".toml") or os.sep in data) else data)
     if isinstance(data, dict) and "preset" in data:
@@ -193,7 +197,13 @@ def scenario_from_dict(data: dict[str, Any], *, base: str | os.PathLike[str] = "
     if not isinstance(formulation, str) or formulation not in FORMULATIONS:
         raise ConfigError(f"{where}: formulation = {formulation!r}: expected one of {', '.join(FORMULATIONS)}")
     initial = data.get("initial", {})
-    v.check_keys(f"{where}: [initial]", initial, set(S.STATE_NAMES))
+    names = set(S.STATE_NAMES)
+    if isinstance(initial, dict) and set(initial) - names:  # states a drive or steering mode adds (belts, ...)
+        try:
+            names |= set(Model(veh, ter, drive, steer, events=()).core_state_names)
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: {exc}") from None
+    v.check_keys(f"{where}: [initial]", initial, names)
     init = {k: v.real(f"{where}: initial.{k}", val) for k, val in initial.items()}
     events = _events(data.get("events", {}), f"{where}: [events]")
     out = data.get("output", {})
