@@ -20,15 +20,18 @@ from .model.drivers import (
     PowerDrive,
     PrescribedSteer,
     SpeedHold,
+    SprocketTorqueDrive,
     SteerMoment,
     SteerServo,
     ThrustDrive,
     ThrustSplit,
+    TrackSpeedDrive,
 )
 from .model.events import ArticulationLimit, Event, LiftOff, Stall
 from .model.profiles import Constant, Ramp, Sine, Step, Table, parse_profile
 from .model.slope import Slope
-from .model.terrain import FirmGround, SoftGround, Terrain, load_terrain
+from .model.soil import Soil, list_soils, load_soil
+from .model.terrain import FirmGround, SoftGround, SoilGround, Terrain, load_terrain
 from .model.vehicle import Unit, Vehicle, list_presets, load_vehicle, preset
 from .sim.assembly import Model
 from .sim.batch import simulate_batch
@@ -56,9 +59,12 @@ __all__ = [
     "SimulationError",
     "Sine",
     "SoftGround",
+    "Soil",
+    "SoilGround",
     "Slope",
     "SolverOptions",
     "SpeedHold",
+    "SprocketTorqueDrive",
     "Stall",
     "SteerMoment",
     "SteerServo",
@@ -67,12 +73,15 @@ __all__ = [
     "Terrain",
     "ThrustDrive",
     "ThrustSplit",
+    "TrackSpeedDrive",
     "TimeResponse",
     "Unit",
     "Vehicle",
     "kinematics_table",
     "list_presets",
+    "list_soils",
     "load_scenario",
+    "load_soil",
     "load_terrain",
     "load_vehicle",
     "parse_profile",

@@ -34,6 +34,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..core import dynamics as cd
+from ..core import params as P
 from ..core import state as S
 from ..errors import ConfigError
 from ..model.terrain import Terrain
@@ -115,6 +116,9 @@ def linearize_core(
     """
     if method not in METHODS:
         raise ConfigError(f"method = {method!r}: expected one of {', '.join(METHODS)}")
+    if method == "complex-step" and p[P.TERRAIN_KIND] == P.TERRAIN_SOIL:
+        raise ConfigError("method = 'complex-step': the soil model (SoilGround) is not complex-step "
+                          "differentiable; use method = 'richardson'")
     x0 = np.asarray(x0, dtype=float)
     u0 = np.asarray(u0, dtype=float)
     if x0.shape != (S.N_STATE,) or u0.shape != (S.N_INPUT,):
@@ -188,6 +192,9 @@ class OperatingPoint:
         speed = v.real("speed", speed, gt=0, le=100, unit="m/s")
         if terrain.core_kind is None:
             raise ConfigError("terrain: linearisation needs a built-in terrain (FirmGround or SoftGround)")
+        if terrain.core_kind == P.TERRAIN_SOIL:
+            raise ConfigError("terrain: linearisation about thrust inputs needs FirmGround or SoftGround; on SoilGround "
+                              "the tracks are driven through their belts (use linearize_core with the belt speeds)")
         c_lon = terrain.coefficients[1]
         x = np.zeros(S.N_STATE)
         x[S.V1X] = speed
@@ -321,6 +328,9 @@ def linearize(
     """
     if terrain.core_kind is None:
         raise ConfigError("terrain: linearisation needs a built-in terrain (FirmGround or SoftGround)")
+    if terrain.core_kind == P.TERRAIN_SOIL:
+        raise ConfigError("terrain: linearisation about thrust inputs needs FirmGround or SoftGround; on SoilGround "
+                          "the tracks are driven through their belts (use linearize_core with the belt speeds)")
     p = model_array(vehicle, terrain, gravity=gravity, formulation=formulation)
     if not math.isfinite(float(np.sum(point.x))):
         raise ConfigError("point: the state has non-finite values")

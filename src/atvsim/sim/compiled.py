@@ -37,7 +37,8 @@ def failure_message(method: str, info: np.ndarray) -> str:
     code = int(info[ci.INFO_FAIL])
     reason = FAIL_REASONS.get(code, "failure")
     if code == ci.FAIL_NONFINITE:
-        reason += f" of {S.STATE_NAMES[int(info[ci.INFO_FAIL_INDEX])]}"
+        i = int(info[ci.INFO_FAIL_INDEX])
+        reason += f" of {S.STATE_NAMES[i]}" if i < len(S.STATE_NAMES) else f" of state {i} (a drive or steering state)"
     return f"solver {method!r} failed at t = {info[ci.INFO_T]:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason}"
 
 
