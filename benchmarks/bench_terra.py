@@ -8,12 +8,10 @@ Times, in compiled loops (numba), the median over repeats of the cost of one cal
   load models,
 
 over states that sweep the sliding-velocity field (turning both ways, slips -0.2 to 0.9),
-and one evaluation of the current right-hand side ``core.dynamics.rhs_ws`` (firm and soft
-ground). The per-trajectory ratio that the soil model would have in the same dynamics is
-estimated as ``(rhs - 4 t_coulomb + 4 t_soil) / rhs``: the four track forces are the only part
-of the right-hand side that changes; the step count is not modelled (the shear law's
-low-slip slope corresponds to a regularisation speed 2 K vt / L, 0.1 m/s for K = 25 mm,
-L = 0.5 m at 1 m/s, softer than the Coulomb default of 0.02 m/s).
+and one evaluation of the right-hand side ``core.dynamics.rhs_ws`` (firm and soft ground).
+The ratio per right-hand side is estimated as ``(rhs - 4 t_coulomb + 4 t_soil) / rhs``; the
+measured cost per trajectory of the soil model, with its own step count, is in
+``benchmarks/bench_terra_sim.py``.
 
 Run:  python benchmarks/bench_terra.py [--quick]
 """
@@ -124,7 +122,7 @@ def main() -> None:
         x[S.V1X], x[S.ALPHA], x[S.W1] = 1.0, 0.3, 0.2
         u = np.zeros(S.N_INPUT)
         dx, z = np.zeros(S.N_STATE), np.zeros(S.N_UNKNOWN)
-        ws_ = np.zeros(18 + cd.WORKSPACE_SIZE)
+        ws_ = np.zeros(cd.N_BASIS + cd.WORKSPACE_SIZE)
         rhs = per_call(loop_rhs, (p, x, u, dx, z, ws_), reps // 4, repeat) * 1e9
         for (order, mode, pressure), t in soil_t.items():
             if order != ct.DEFAULT_ORDER or pressure != (ct.PRESSURE_ROAD_WHEELS if kind == 0 else ct.PRESSURE_LINEAR):

@@ -17,9 +17,10 @@ The equations are the dynamics' own (the same core, prescribed alpha: the steer
 moment and the joint force come out of its linear solve) with zero accelerations,
 solved by Newton's method; where that fails, a time simulation under a speed hold
 acting through the belts relaxes to the turn and Newton polishes it. Where no steady
-state exists the result says why: ``"lift-off"``, ``"traction limit"`` (a track's
-slip reaches 0.95 before the turn closes: the soil cannot carry the thrust),
-``"diverged"``.
+state exists the result says why: ``"lift-off"``, ``"traction limit"`` (the solve
+fails with a driving track's slip running towards 1: the soil cannot carry the
+thrust), ``"diverged"``. A braking track's slip may pass -1 (its belt runs
+backwards, as the inner belts of a tight skid-steered turn do).
 
 `soil_skid_turn` turns the vehicle with the joint locked straight by a left/right
 belt-speed difference (the left belts at one speed, the right belts at another).
@@ -51,8 +52,10 @@ __all__ = ["BeltRule", "BELT_RULES", "parse_belt_rule", "SOIL_STEADY_COLUMNS"]
 
 #: Rule kinds of `BeltRule`.
 BELT_RULES = ("ratio", "kinematic", "equal-torque")
-#: Slip at which a steady turn is declared beyond the soil's traction.
-TRACTION_LIMIT_SLIP = 0.95
+#: A failed solve whose last iterate has a driving track's slip above this is reported as beyond the soil's
+#: traction: the Janosi-Hanamoto thrust rises monotonically to (A c + W tan(phi)) (1 - K / L) as the slip
+#: tends to 1, so a thrust above that has no steady state and Newton's iterates run the slip towards 1.
+TRACTION_LIMIT_SLIP = 0.8
 #: Extra columns of a steady sweep on soil (paper naming: 11 front inside, 12 front outside,
 #: 21 rear inside, 22 rear outside; inside = left for alpha >= 0).
 SOIL_STEADY_COLUMNS = tuple(

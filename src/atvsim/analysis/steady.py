@@ -583,13 +583,11 @@ def _soil_finish(prob: ss.SoilProblem, alpha: float, speed: float, v1y: float, w
     fields = ss.soil_fields(prob, x, vt)
     st = _assemble(prob.vehicle, alpha, speed, v1y, w, fields["thrusts"], fields["steer_moment"],
                    (float(z[S.JOINT_FX]), float(z[S.JOINT_FY])), fields["load_margin"], ok, it, res, None)
-    slip = max(abs(s) for s in fields["slips"])
+    slip = max(fields["slips"])  # a driving track's slip tends to 1 as its thrust saturates
     if not ok:
-        reason = "traction limit" if slip > 0.8 else "diverged"
+        reason = "traction limit" if slip > ss.TRACTION_LIMIT_SLIP else "diverged"
     elif fields["load_margin"] < 0:
         reason = "lift-off"
-    elif slip >= ss.TRACTION_LIMIT_SLIP:
-        reason = "traction limit"
     else:
         reason = ""
     return ss.with_soil(st, fields, reason, reason == "")

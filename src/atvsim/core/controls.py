@@ -31,9 +31,7 @@ from ._jit import inline, jit
 from .dynamics import N_BASIS, WORKSPACE_SIZE, load_margin_of, load_moments_at, rhs_ws, state_derivative
 from .dynamics import solve_unknowns_from_basis as solve_from_basis_inline
 from .kinematics import rear_velocity
-from .terradyn import belt_slip, soil_track
-from .terra import apply_affine, order_rule, track_shear_affine
-from .slope import normal_gravity
+from .terradyn import belt_slip, soil_track, soil_track_shear
 
 # header positions
 DRIVE_KIND = 0  #: 0 four thrust profiles, 1 PI speed hold, 2 power-limited, 3 belt speeds, 4 sprocket torques
@@ -359,22 +357,15 @@ def sprocket_power(p, c, xe, u, z):
                                                      z[S.JOINT_FX], z[S.JOINT_FY])
     v1x, v1y, w1 = xe[S.V1X], xe[S.V1Y], xe[S.W1]
     v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, xe[S.ALPHA], xe[S.DALPHA], p[P.L1H], p[P.L2H])
-    s, ws = order_rule(int(p[P.SOIL_ORDER]))
-    g, B = normal_gravity(p), p[P.B]
     for k in range(4):
-        unit = k // 2
         side = 1.0 if k % 2 == 0 else -1.0
-        o = unit * P.UNIT_STRIDE
-        b = p[unit * P.SOIL_UNIT_STRIDE + P.TRACK_WIDTH1]
         vt = u[S.VT1L + k]
-        if unit == 0:
+        if k < 2:
             vx, vy, w, mx, my = v1x, v1y, w1, mx1, my1
         else:
             vx, vy, w, mx, my = v2x, v2y, w2, mx2, my2
-        a = track_shear_affine(int(p[P.SOIL_PRESSURE]), int(p[P.SOIL_SHEAR]), p[o + P.M1], g, p[o + P.L1],
-                               p[o + P.N1], B, b, p[P.SOIL_C], p[P.SOIL_TANPHI], p[P.SOIL_K], vt, vx, vy, w, side,
-                               s, ws)
-        total += apply_affine(a, mx, my)[0] * vt
+        fx, _, _ = soil_track_shear(p, k // 2, vx, vy, w, vt, side, mx, my)
+        total += fx * vt
     return total
 
 

@@ -41,7 +41,7 @@ from .ground import rmin, rmax, firm_wheel_load, soft_pressure, track_forces, tr
 from .kinematics import rear_velocity
 from .linalg import lu_factor, lu_solve
 from .slope import normal_gravity, slope_gravity
-from .terradyn import TRACK_BASIS, soil_basis, soil_load_margin, soil_track
+from .terradyn import TRACK_BASIS, soil_basis, soil_load_margin, soil_track_force, soil_track_shear
 
 
 @inline
@@ -459,9 +459,7 @@ def contact_series(p, XE, Z, DDA, VT, forces, loads):
             for j in range(2):
                 side = 1.0 if j == 0 else -1.0
                 if kind == P.TERRAIN_SOIL:
-                    fx, fy, mz, fxc, _, _, _, _ = soil_track(p, unit, vx, vy, w, VT[i, 2 * unit + j], side, Mx, My)
-                    fx += fxc
-                    mz -= 0.5 * B * side * fxc
+                    fx, fy, mz = soil_track_force(p, unit, vx, vy, w, VT[i, 2 * unit + j], side, Mx, My)
                 else:
                     fx, fy, mz = track_forces(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, Mx, My, side)
                 forces[i, unit, j, 0] = fx
@@ -529,7 +527,7 @@ def soil_track_thrusts(p, x, u, mode, z, out):
     """Shear thrust F_x (N) of the four tracks (front-left, front-right, rear-left, rear-right) at a solved point.
 
     ``x`` the effective state, ``u`` the inputs (belt speeds), ``z`` the solved unknowns of
-    `solve_unknowns`; soil only (`atvsim.core.terradyn.soil_track` at the solved load moments).
+    `solve_unknowns`; soil only (`atvsim.core.terradyn.soil_track_shear` at the solved load moments).
     """
     dda = u[S.DDALPHA] if mode == S.MODE_PRESCRIBED else z[S.DDALPHA_OR_M]
     mx1, my1, mx2, my2, _, _, _, _ = load_moments_at(p, x, z[S.DV1X], z[S.DV1Y], z[S.DW1], dda,
@@ -538,6 +536,7 @@ def soil_track_thrusts(p, x, u, mode, z, out):
     for k in range(4):
         side = 1.0 if k % 2 == 0 else -1.0
         if k < 2:
-            out[k] = soil_track(p, 0, x[S.V1X], x[S.V1Y], x[S.W1], u[S.VT1L + k], side, mx1, my1)[0]
+            vx, vy, w, mx, my = x[S.V1X], x[S.V1Y], x[S.W1], mx1, my1
         else:
-            out[k] = soil_track(p, 1, v2x, v2y, w2, u[S.VT1L + k], side, mx2, my2)[0]
+            vx, vy, w, mx, my = v2x, v2y, w2, mx2, my2
+        out[k] = soil_track_shear(p, k // 2, vx, vy, w, u[S.VT1L + k], side, mx, my)[0]

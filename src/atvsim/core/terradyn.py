@@ -78,6 +78,27 @@ def soil_basis(p, unit, vx, vy, w, vtl, vtr, out, o, ot):
 
 
 @inline
+def soil_track_shear(p, unit, vx, vy, w, vt, side, Mx, My):
+    """One track's shear force on soil at the load moments (Mx, My): (Fx, Fy, Mz), N and N m about the CG."""
+    m, L, nw, b, _, _, _, _ = soil_unit(p, unit)
+    s, ws = T.order_rule(int(p[P.SOIL_ORDER]))
+    a = T.track_shear_affine(int(p[P.SOIL_PRESSURE]), int(p[P.SOIL_SHEAR]), m, normal_gravity(p), L, nw, p[P.B], b,
+                             p[P.SOIL_C], p[P.SOIL_TANPHI], p[P.SOIL_K], vt, vx, vy, w, side, s, ws)
+    return T.apply_affine(a, Mx, My)
+
+
+@inline
+def soil_track_force(p, unit, vx, vy, w, vt, side, Mx, My):
+    """One track's ground force on soil at the load moments (Mx, My): (Fx, Fy, Mz) shear plus compaction (N, N m)."""
+    _, _, _, _, _, _, rc0, rcp = soil_unit(p, unit)
+    B = p[P.B]
+    fx, fy, mz = soil_track_shear(p, unit, vx, vy, w, vt, side, Mx, My)
+    cc = T.compaction_affine_from(rc0, rcp, B, p[P.EPS], vx, w, side)
+    fxc = cc[0] + Mx * cc[3]
+    return fx + fxc, fy, mz - 0.5 * B * side * fxc
+
+
+@inline
 def soil_track(p, unit, vx, vy, w, vt, side, Mx, My):
     """One track's soil contact at the load moments (Mx, My) of its unit.
 
