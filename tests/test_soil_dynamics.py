@@ -387,3 +387,55 @@ def test_scenario_with_soil_and_belt_states(tmp_path):
     (tmp_path / "bad.toml").write_text((tmp_path / "s.toml").read_text().replace("vt_1L", "vt_9X"))
     with pytest.raises(ConfigError, match="vt_9X"):
         load_scenario(tmp_path / "bad.toml")
+
+
+# ------------------------------------------------------------------------------------------ command line
+def test_cli_drawbar_prints_exactly_the_columns(capsys):
+    from atvsim.cli import main
+
+    assert main(["drawbar", "--vehicle", "paper-fig5", "--soil", "lete-sand", "--slip", "0.01:0.9:5"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == ("slip,thrust_N,compaction_resistance_N,drawbar_pull_N,sinkage_front_m,sinkage_rear_m,"
+                        "tractive_efficiency")
+    assert len(lines) == 6
+    soil = load_soil("lete-sand")
+    W = 0.5 * VEH.m1 * G
+    _, rc = bekker(soil, W, VEH.b1, VEH.L1)
+    slip, thrust, comp, dp = (float(x) for x in lines[3].split(",")[:4])
+    assert thrust == pytest.approx(4 * wong_thrust(soil, W, slip, VEH.b1, VEH.L1), rel=1e-7)
+    assert comp == pytest.approx(4 * rc, rel=1e-9) and dp == pytest.approx(thrust - comp, rel=1e-9)
+    assert main(["drawbar", "--soil", "dry-sand", "--slip", "0.1:0.2:2", "--pressure", "road-wheels",
+                 "--format", "json"]) == 0
+    assert len(__import__("json").loads(capsys.readouterr().out)) == 2
+
+
+def test_cli_soils_and_steady_on_soil(capsys):
+    from atvsim.cli import main
+
+    assert main(["soils"]) == 0
+    out = capsys.readouterr().out
+    assert "dry-sand\t1.1\t0.99\t1528.43\t1.04\t28\t0.025\tK\t" in out
+    assert main(["soils", "--show", "snow-us"]) == 0
+    out = capsys.readouterr().out
+    assert "source: J. Y. Wong" in out and "(assumed)" in out
+    assert main(["steady", "--soil", "dry-sand", "--alpha", "0.3:0.6:2", "--track-speed-rule", "equal-torque"]) == 0
+    captured = capsys.readouterr()
+    head = captured.out.splitlines()[0].split(",")
+    assert head == list(STEADY_COLUMNS) + list(SOIL_STEADY_COLUMNS)
+    assert len(captured.out.splitlines()) == 3
+
+
+@pytest.mark.parametrize("args,match", [
+    (["drawbar", "--soil", "mud", "--slip", "0:1:3"], "unknown soil 'mud'"),
+    (["drawbar", "--soil", "dry-sand", "--slip", "0:1"], "expected START:STOP:N"),
+    (["drawbar", "--soil", "dry-sand", "--slip", "0:1.5:3"], "slip = 1.5"),
+    (["steady", "--soil", "dry-sand", "--alpha", "0.3", "--track-speed-rule", "fast"], "track-speed rule = 'fast'"),
+    (["steady", "--alpha", "0.3", "--track-speed-rule", "equal-torque"], "--track-speed-rule 'equal-torque': only"),
+    (["soils", "--show", "quicksand"], "unknown soil 'quicksand'"),
+])
+def test_cli_errors_are_one_line_with_status_2(args, match, capsys):
+    from atvsim.cli import main
+
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert match in err and "\n" not in err
