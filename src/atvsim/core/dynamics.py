@@ -260,8 +260,12 @@ def fill_basis(p, x, u, basis):
     """
     v1x, v1y, w1 = x[S.V1X], x[S.V1Y], x[S.W1]
     v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, x[S.ALPHA], x[S.DALPHA], p[P.L1H], p[P.L2H])
-    ground_basis(p, 0, v1x, v1y, w1, u[S.VT1L], u[S.VT1R], basis, 0)
-    ground_basis(p, 1, v2x, v2y, w2, u[S.VT2L], u[S.VT2R], basis, 9)
+    if int(p[P.TERRAIN_KIND]) == P.TERRAIN_SOIL:  # the belt speeds are read on soil only
+        vl1, vr1, vl2, vr2 = u[S.VT1L].real, u[S.VT1R].real, u[S.VT2L].real, u[S.VT2R].real
+    else:
+        vl1 = vr1 = vl2 = vr2 = 0.0
+    ground_basis(p, 0, v1x, v1y, w1, vl1, vr1, basis, 0)
+    ground_basis(p, 1, v2x, v2y, w2, vl2, vr2, basis, 9)
 
 
 @inline
@@ -423,8 +427,33 @@ def load_margin_of(p, x, z, mode, u):
 
 
 @jit
-def contact_series(p, XE, Z, DDA, VT, forces, loads):
+def contact_series(p, XE, Z, DDA, forces, loads):
     """Per-track ground forces and contact loads at many solved states (output tables).
+
+    Parameters
+    ----------
+    p : ndarray
+        Model parameters (a built-in terrain; on soil use `contact_series_soil`).
+    XE : ndarray (nt, N_STATE)
+        Effective states; ``Z`` (nt, N_UNKNOWN) the solved unknowns; ``DDA`` (nt,) ddalpha.
+    forces : ndarray (nt, 2, 2, 3)
+        Output: (unit, side left/right, Fx Fy Mz) ground force on each track, body frame.
+    loads : ndarray (nt, 2, 2, k)
+        Output: firm ground, the load under each road wheel (front first), N; soft ground,
+        the normal load per unit length at the front and rear track ends, N/m.
+    """
+    contact_rows(p, XE, Z, DDA, np.zeros((XE.shape[0], 4)), forces, loads)
+
+
+@jit
+def contact_series_soil(p, XE, Z, DDA, VT, forces, loads):
+    """`contact_series` with the belt speeds ``VT`` (nt, 4: front-left ... rear-right, m/s) the soil needs."""
+    contact_rows(p, XE, Z, DDA, VT, forces, loads)
+
+
+@inline
+def contact_rows(p, XE, Z, DDA, VT, forces, loads):
+    """The rows of `contact_series`.
 
     Parameters
     ----------

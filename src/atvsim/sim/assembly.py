@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..core import controls as C
-from ..core.dynamics import contact_series
+from ..core.dynamics import contact_series, contact_series_soil
 from ..core import outputs as co
 from ..core import params as P
 from ..core import state as S
@@ -529,11 +529,12 @@ class Model:
             nmax = max(veh.front.road_wheels, veh.rear.road_wheels) if firm else 2
             forces = np.zeros((nt, 2, 2, 3))
             loads = np.zeros((nt, 2, 2, nmax))
-            VT = np.zeros((nt, 4))
+            dda = O[:, co.OUTPUT_NAMES.index("alpha_acc")].copy()
             if self.params[P.TERRAIN_KIND] == P.TERRAIN_SOIL:
                 io = co.N_OUTPUT + self.extra_outputs.index("belt_speed_1L")
-                VT = np.ascontiguousarray(O[:, io:io + 4])
-            contact_series(p, XE, Z, O[:, co.OUTPUT_NAMES.index("alpha_acc")].copy(), VT, forces, loads)
+                contact_series_soil(p, XE, Z, dda, np.ascontiguousarray(O[:, io:io + 4]), forces, loads)
+            else:
+                contact_series(p, XE, Z, dda, forces, loads)
             out["forces"], out["loads"] = forces, loads
         return out
 
