@@ -439,3 +439,26 @@ def test_cli_errors_are_one_line_with_status_2(args, match, capsys):
     assert main(args) == 2
     err = capsys.readouterr().err.strip()
     assert match in err and "\n" not in err
+
+
+def test_reproduce_soils_writes_figures_and_a_report(tmp_path, monkeypatch):
+    from atvsim.paper import soils as ps
+
+    monkeypatch.setattr(ps, "SOILS", ("lete-sand",))
+    monkeypatch.setattr(ps, "ALPHAS", (0.3, 0.6))
+    files = ps.reproduce_soils(tmp_path / "out", force=False)
+    names = {f.name for f in files}
+    assert names == {f"{n}.{e}" for n in ("drawbar", "steady", "skid", "fig7_soil") for e in ("csv", "png")} | {
+        "REPORT.md"}
+    text = (tmp_path / "out" / "REPORT.md").read_text()
+    assert "Journal of Terramechanics 23(2)" in text and "Table 2.3" in text and "(assumed)" in text
+    import re
+
+    for m in re.finditer(r"(\d+) turns solved both ways .*? needs the larger largest sprocket torque in (\d+), "
+                         r"the larger mean \|slip\| in (\d+)", text):
+        assert int(m.group(1)) >= 1 and m.group(1) == m.group(2) == m.group(3)
+    assert text.count("turns solved both ways") == 2
+    from atvsim.errors import OutputExistsError
+
+    with pytest.raises(OutputExistsError):
+        ps.reproduce_soils(tmp_path / "out", force=False)

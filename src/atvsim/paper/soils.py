@@ -64,20 +64,20 @@ WATANABE_KITANO = (
     "and coupled tracked vehicles\" (summary).")
 
 
-def drawbar_data(vehicle: Vehicle, soils: Sequence[str] = SOILS) -> pd.DataFrame:
+def drawbar_data(vehicle: Vehicle, soils: Sequence[str] | None = None) -> pd.DataFrame:
     """Drawbar curves (`atvsim.analysis.drawbar.drawbar_curve`, slips 0.01-0.9) on each soil, long format."""
     frames = []
-    for name in soils:
+    for name in soils or SOILS:
         df = drawbar_curve(vehicle, name, np.linspace(0.01, 0.9, 90))
         df.insert(0, "soil", name)
         frames.append(df)
     return pd.concat(frames, ignore_index=True)
 
 
-def steady_data(vehicle: Vehicle, soils: Sequence[str] = SOILS) -> pd.DataFrame:
+def steady_data(vehicle: Vehicle, soils: Sequence[str] | None = None) -> pd.DataFrame:
     """Steady turns at `SPEED` over `ALPHAS` on each soil with each rule of `RULES`, long format."""
     frames = []
-    for name in soils:
+    for name in soils or SOILS:
         for rule in RULES:
             df = steady_sweep(vehicle, SoilGround(soil=name), ALPHAS, [SPEED], rule=rule)
             df.insert(0, "rule", rule)
@@ -86,10 +86,10 @@ def steady_data(vehicle: Vehicle, soils: Sequence[str] = SOILS) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
-def skid_data(vehicle: Vehicle, soils: Sequence[str] = SOILS) -> pd.DataFrame:
+def skid_data(vehicle: Vehicle, soils: Sequence[str] | None = None) -> pd.DataFrame:
     """Articulated (each rule) vs skid steering at the same radius on each soil (`skid_comparison`)."""
     frames = []
-    for name in soils:
+    for name in soils or SOILS:
         for rule in RULES:
             df = skid_comparison(vehicle, SoilGround(soil=name), ALPHAS[::2], SPEED, rule=rule)
             df.insert(0, "rule", rule)
