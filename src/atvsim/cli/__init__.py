@@ -14,13 +14,15 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import ConfigError, FileKindError, OutputExistsError, SimulationError
-from . import fmu, kinematics, maneuver, paper, path, presets, reproduce, simulate, stability, steady, sweep
+from . import (drawbar, fmu, kinematics, maneuver, paper, path, presets, reproduce, simulate, soils, stability,
+               steady, sweep)
 from ._common import Parser, one_line, user_path
 
 __all__ = ["main", "COMMANDS", "one_line"]
 
 #: The command modules, in the order of ``atvsim --help``.
-COMMANDS = (kinematics, path, reproduce, simulate, steady, stability, sweep, maneuver, fmu, paper, presets)
+COMMANDS = (kinematics, path, reproduce, simulate, steady, stability, sweep, maneuver, drawbar, soils, fmu, paper,
+            presets)
 
 
 def parser() -> argparse.ArgumentParser:

@@ -37,7 +37,8 @@ def failure_message(method: str, info: np.ndarray) -> str:
     code = int(info[ci.INFO_FAIL])
     reason = FAIL_REASONS.get(code, "failure")
     if code == ci.FAIL_NONFINITE:
-        reason += f" of {S.STATE_NAMES[int(info[ci.INFO_FAIL_INDEX])]}"
+        i = int(info[ci.INFO_FAIL_INDEX])
+        reason += f" of {S.STATE_NAMES[i]}" if i < len(S.STATE_NAMES) else f" of state {i} (a drive or steering state)"
     return f"solver {method!r} failed at t = {info[ci.INFO_T]:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason}"
 
 
@@ -53,10 +54,14 @@ def friction_time_scale(model: Model) -> float:
     speed ``s`` inside the band ``|s| < v_r`` (``c`` the larger resistance
     coefficient, ``N`` its normal load, ``v_r`` the terrain's
     ``regularisation_speed``): on a unit of mass ``N / g`` that is a decay
-    rate ``c g / v_r``, and its inverse is the time scale returned.
+    rate ``c g / v_r``, and its inverse is the time scale returned. On a soil
+    (no constant coefficients; ``v_r`` smooths the compaction resistance's
+    direction) ``c = 1`` is taken, a bound of that resistance per load.
     """
-    coeffs = model.terrain.coefficients
-    return float(model.terrain.regularisation_speed) / (max(coeffs) * float(model.gravity))
+    c = max(model.terrain.coefficients)
+    if c <= 0.0:  # a soil: its forces come from the shear law; 1 bounds its compaction resistance per load
+        c = 1.0
+    return float(model.terrain.regularisation_speed) / (c * float(model.gravity))
 
 
 def check_model(model: Model, options: SolverOptions) -> None:
