@@ -20,7 +20,9 @@ VEH = atvsim.preset("paper-fig5")
 def test_stability_prints_the_linearisation_eigenvalues(tmp_path, capsys):
     png = tmp_path / "locus.png"
     assert main(["stability", "--speed", "0.5,2", "--format", "json", "--plot", str(png), "--xlim=-2,0.5"]) == 0
-    recs = json.loads(capsys.readouterr().out)
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["command"] == "stability" and doc["nulls"] == []
+    recs = doc["rows"]
     model = atvsim.Model(VEH, atvsim.FirmGround(), atvsim.ThrustDrive(), atvsim.SteerMoment())
     for speed in (0.5, 2.0):
         got = sorted((complex(r["real_1_s"], r["imag_1_s"]) for r in recs if r["speed_m_s"] == speed),

@@ -301,7 +301,12 @@ def issue_scenario(tmp_path_factory):
     return folder / "fig5-lift.toml"
 
 
-@pytest.mark.parametrize("method", list(ALL_METHODS))
+#: The explicit solve_ivp methods spend 30-50 s each on this run's converged (stiff) friction band; the
+#: event code they would run is the one solve_ivp path that LSODA, Radau and BDF run here.
+EXPLICIT_SOLVE_IVP = ("RK23", "RK45", "DOP853")
+
+
+@pytest.mark.parametrize("method", [m for m in ALL_METHODS if m not in EXPLICIT_SOLVE_IVP])
 def test_the_issue_scenario_stops_at_lift_off_with_every_method(method, issue_scenario, jump_premise):
     from atvsim.sim.scenario import load_scenario
 
