@@ -21,8 +21,11 @@ def test_stability_prints_the_linearisation_eigenvalues(tmp_path, capsys):
     png = tmp_path / "locus.png"
     assert main(["stability", "--speed", "0.5,2", "--format", "json", "--plot", str(png), "--xlim=-2,0.5"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert doc["command"] == "stability" and doc["nulls"] == []
+    assert doc["command"] == "stability"
     recs = doc["rows"]
+    # the only nulls: the damping ratio of a zero eigenvalue (heading and position are free)
+    assert doc["nulls"] and all(n["column"] == "damping" and recs[n["row"]]["frequency_rad_s"] == 0.0
+                                for n in doc["nulls"])
     model = atvsim.Model(VEH, atvsim.FirmGround(), atvsim.ThrustDrive(), atvsim.SteerMoment())
     for speed in (0.5, 2.0):
         got = sorted((complex(r["real_1_s"], r["imag_1_s"]) for r in recs if r["speed_m_s"] == speed),

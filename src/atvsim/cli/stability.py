@@ -99,8 +99,9 @@ def cmd_stability(args: argparse.Namespace) -> int:
     model = Model(veh, terrain, drive, steer, formulation=args.formulation)
     table = pd.concat([eigen_table(model, speeds, alpha=a) for a in alphas], ignore_index=True)
     write_table(sys.stdout, table, args.format, command="stability",
-                reasons={c: "no steady turn at this point (see reason)"
-                         for c in ("real_1_s", "imag_1_s", "damping", "frequency_rad_s")})
+                reasons={**{c: "no steady turn at this point (see reason)" for c in ("real_1_s", "imag_1_s",
+                                                                                "frequency_rad_s")},
+                         "damping": "-Re/|lambda| is undefined for lambda = 0 (or no steady turn: see reason)"})
     for _, r in table[~table.converged].iterrows():
         print(f"no steady turn at alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s: {r.reason}", file=sys.stderr)
     ok = table[table.converged]
