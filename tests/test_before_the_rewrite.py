@@ -25,7 +25,9 @@ from atvsim import load_scenario
 ROOT = Path(__file__).resolve().parents[1]
 #: main before the simulation-layer rewrite (issue 10)
 BEFORE = "dce0c847a6ed34202d80c688aaa702e39ab315ce"
-SCENARIOS = sorted(p for p in (ROOT / "examples").glob("*.toml") if not p.name.startswith("sweep"))
+#: the example scenarios the code before the rewrite could run (soil terrains came later, issue 14)
+SCENARIOS = sorted(p for p in (ROOT / "examples").glob("*.toml")
+                   if not p.name.startswith("sweep") and 'kind = "soil"' not in p.read_text())
 #: compared columns (R1 as its curvature 1/R1, which stays well conditioned when running straight)
 COLUMNS = ("t_s", "x1_m", "y1_m", "theta1_rad", "alpha_rad", "v1x_m_s", "v1y_m_s", "w1_rad_s", "M_Nm",
            "load_margin", "F1L_N", "F2R_N", "joint_Fx_N", "joint_Fy_N", "x2_m", "y2_m", "R1_m", "beta2_rad")

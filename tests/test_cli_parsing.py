@@ -129,6 +129,7 @@ JSON_ARGS = {
     ("paper", "audit"): ["--samples", "3"],
     ("presets",): [],
     ("stability",): ["--speed", "1,2"],
+    ("drawbar",): ["--soil", "dry-sand", "--slip", "-0.2:0.8:6"],  # negative slips: braking
 }
 
 

@@ -9,7 +9,7 @@ from typing import Any
 
 def register(sub: Any) -> None:
     """Add the command's parser to ``sub``."""
-    db = sub.add_parser("drawbar", help="drawbar pull vs slip of the whole vehicle on a soil (CSV)",
+    db = sub.add_parser("drawbar", help="drawbar pull vs slip of the whole vehicle on a soil (CSV or JSON)",
                         description="The whole vehicle running straight at a steady slip shared by the four "
                         "tracks, under static loads (Janosi-Hanamoto shear integrated over each contact, Bekker "
                         "compaction). Prints the columns slip, thrust_N, compaction_resistance_N, drawbar_pull_N, "
@@ -26,11 +26,8 @@ def register(sub: Any) -> None:
 
 def cmd_drawbar(args: argparse.Namespace) -> int:
     from ..analysis.drawbar import drawbar_curve, parse_slips
-    from ._common import vehicle
+    from ._common import vehicle, write_table
 
     table = drawbar_curve(vehicle(args.vehicle), args.soil, parse_slips(args.slip), pressure=args.pressure)
-    if args.format == "json":
-        sys.stdout.write(table.to_json(orient="records", indent=1) + "\n")
-    else:
-        sys.stdout.write(table.to_csv(index=False, float_format="%.10g"))
+    write_table(sys.stdout, table, args.format, command="drawbar")
     return 0
