@@ -241,3 +241,18 @@ def test_failure_point_reports_time_and_step():
     x0 = m.initial_state({"v1x": 1.0})
     t, step = _failure_point(lambda t, y: m.rhs(t, y), 0.0, 0.5, x0, SolverOptions(method="RK45"), [])
     assert t == pytest.approx(0.5) and 0 < step <= 0.5
+
+
+@pytest.mark.parametrize("argv", [["soils"], ["kinematics", "--alpha", "0.01:0.8:2000"]], ids=["soils", "kinematics"])
+def test_a_reader_that_stops_reading_ends_the_command_quietly(argv, monkeypatch, capsys):
+    """`atvsim soils | head -1`: the reader has closed the pipe; the command stops with the status of a
+    process killed by SIGPIPE (141) and prints nothing (before: "error: Broken pipe", status 1)."""
+    from atvsim.cli import main
+
+    r, w = os.pipe()
+    os.close(r)  # the reader is gone: every write raises BrokenPipeError (Python ignores SIGPIPE)
+    with open(w, "w") as stream:
+        monkeypatch.setattr(sys, "stdout", stream)
+        assert main(argv) == 141
+        monkeypatch.undo()
+    assert capsys.readouterr().err == ""

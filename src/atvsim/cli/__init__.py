@@ -9,6 +9,8 @@ Each command is a module of this package with a ``register(sub)`` function;
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -45,14 +47,17 @@ def _say(text: str) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit status (0 ok, 2 bad input, 1 other failure, 130 interrupted)."""
+    """Run the command line; return the exit status (0 ok, 2 bad input, 1 other failure, 130 interrupted,
+    141 when the reader of the output closed the pipe, as a process killed by SIGPIPE)."""
     parser_ = parser()
     args = parser_.parse_args(argv)
     for name in _PATH_ARGS:  # the command line expands ~ (files never do)
         if isinstance(getattr(args, name, None), str):
             setattr(args, name, user_path(getattr(args, name)))
     try:
-        return int(args.func(args))
+        status = int(args.func(args))
+        sys.stdout.flush()  # a closed pipe shows here, inside the handlers below, not at interpreter exit
+        return status
     except OutputExistsError as exc:
         _say(f"atvsim {args.command}: error: {exc}: pass --force to overwrite it")
         return 2
@@ -65,6 +70,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SimulationError as exc:
         _say(f"atvsim {args.command}: simulation failed: {exc}")
         return 1
+    except BrokenPipeError:  # the reader stopped reading (atvsim soils | head): stop quietly, as Unix tools do
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # nothing more to flush at exit
+        return 128 + signal.SIGPIPE
     except OSError as exc:
         _say(f"atvsim {args.command}: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "))
         return 1
