@@ -406,7 +406,7 @@ def test_cli_drawbar_prints_exactly_the_columns(capsys):
     assert comp == pytest.approx(4 * rc, rel=1e-9) and dp == pytest.approx(thrust - comp, rel=1e-9)
     assert main(["drawbar", "--soil", "dry-sand", "--slip", "0.1:0.2:2", "--pressure", "road-wheels",
                  "--format", "json"]) == 0
-    assert len(__import__("json").loads(capsys.readouterr().out)) == 2
+    assert len(__import__("json").loads(capsys.readouterr().out)["rows"]) == 2
 
 
 def test_cli_soils_and_steady_on_soil(capsys):
