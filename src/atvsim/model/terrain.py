@@ -280,7 +280,7 @@ class SoilGround(Terrain):
         halving it moves the forces by less than 0.03 %).
     regularisation_speed : float, optional
         Half-width (m/s) of the linear zone of the compaction resistance's direction
-        (default 0.02; the shear law itself needs none).
+        (default `DEFAULT_REGULARISATION_SPEED`, 2e-5; the shear law itself needs none).
     name, source : str, optional
         Label and citation (default: the soil's).
     """
