@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import dataclasses
 import subprocess
 import sys
 import tarfile
@@ -24,11 +25,16 @@ from atvsim import load_scenario
 ROOT = Path(__file__).resolve().parents[1]
 #: main before the simulation-layer rewrite (issue 10)
 BEFORE = "dce0c847a6ed34202d80c688aaa702e39ab315ce"
-SCENARIOS = sorted(p for p in (ROOT / "examples").glob("*.toml") if not p.name.startswith("sweep"))
+#: the example scenarios the code before the rewrite could run (soil terrains came later, issue 14)
+SCENARIOS = sorted(p for p in (ROOT / "examples").glob("*.toml")
+                   if not p.name.startswith("sweep") and 'kind = "soil"' not in p.read_text())
 #: compared columns (R1 as its curvature 1/R1, which stays well conditioned when running straight)
 COLUMNS = ("t_s", "x1_m", "y1_m", "theta1_rad", "alpha_rad", "v1x_m_s", "v1y_m_s", "w1_rad_s", "M_Nm",
            "load_margin", "F1L_N", "F2R_N", "joint_Fx_N", "joint_Fy_N", "x2_m", "y2_m", "R1_m", "beta2_rad")
 SOLVER = dict(method="ros4", rtol=1e-10, atol=1e-12)
+#: the friction regularisation speed the code before the rewrite used by default, m/s (the default
+#: later became 2e-5 m/s, issue 12); the example files name none, so the current code is given it
+OLD_REGULARISATION = 0.02
 
 CHILD = """
 import sys
@@ -63,7 +69,10 @@ def test_every_example_scenario_equals_the_code_before_the_rewrite(tmp_path):
     old = np.load(out)
     assert len(old.files) == len(SCENARIOS) >= 4
     for i, path in enumerate(SCENARIOS):
-        res = load_scenario(path).run(**SOLVER)
+        sc = load_scenario(path)
+        assert sc.terrain.regularisation_speed != OLD_REGULARISATION  # the files use the default
+        sc = dataclasses.replace(sc, terrain=dataclasses.replace(sc.terrain, regularisation_speed=OLD_REGULARISATION))
+        res = sc.run(**SOLVER)
         new = np.column_stack([np.asarray(res[c], dtype=float) for c in COLUMNS])
         ref = old[str(i)]
         assert new.shape == ref.shape, path.name

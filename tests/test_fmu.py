@@ -20,6 +20,10 @@ from fmpy.validation import validate_fmu  # noqa: E402
 from atvsim.interop.fmu import export_fmu  # noqa: E402
 
 VEH = atvsim.preset("paper-fig5")
+#: A wide friction band, m/s: these tests compare two paths or formulations of one model, not the
+#: friction limit; on the converged default band (2e-5 m/s) the in-band sliding speeds make
+#: accelerations and forces stiff to the last digits the comparisons need (docs/theory.md).
+WIDE = 0.02
 SCENARIO = str(Path(__file__).resolve().parents[1] / "examples" / "lane-change-servo.toml")
 OPTS = atvsim.SolverOptions(method="ros4", rtol=1e-10, atol=1e-12)
 H = 0.05
@@ -43,11 +47,11 @@ def _at(steps, t):
 
 CASES = {
     # speed hold and servo on soft ground: the inputs are a reference speed and a reference angle
-    "servo": (lambda sp, al: atvsim.Model(VEH, atvsim.SoftGround(), atvsim.SpeedHold(speed=sp),
+    "servo": (lambda sp, al: atvsim.Model(VEH, atvsim.SoftGround(regularisation_speed=WIDE), atvsim.SpeedHold(speed=sp),
                                           atvsim.SteerServo(alpha=al)),
               {"v_ref": [(0.0, 1.0), (2.0, 1.2)], "alpha_ref": [(0.0, 0.0), (1.0, 0.3), (3.0, -0.2)]}),
     # the open-loop vehicle on firm ground: four track forces and the steer moment
-    "thrust": (lambda *f: atvsim.Model(VEH, atvsim.FirmGround(), atvsim.ThrustDrive(
+    "thrust": (lambda *f: atvsim.Model(VEH, atvsim.FirmGround(regularisation_speed=WIDE), atvsim.ThrustDrive(
         front_left=f[0], front_right=f[1], rear_left=f[2], rear_right=f[3]), atvsim.SteerMoment(moment=f[4])),
         {"F1L": [(0.0, 25.0)], "F1R": [(0.0, 25.0), (2.0, 40.0)], "F2L": [(0.0, 25.0)], "F2R": [(0.0, 25.0)],
          "M": [(0.0, 0.0), (1.0, 8.0), (3.0, -5.0)]}),
@@ -127,7 +131,7 @@ def test_fmu_in_fmpy_equals_simulate(tmp_path, case):
 
 def test_parameters_and_initial_state_apply(tmp_path):
     """FMI parameters set by FMPy before initialisation equal a model changed by Model.with_parameters."""
-    model = atvsim.Model(VEH, atvsim.FirmGround(), atvsim.ThrustDrive.equal(100.0), atvsim.SteerMoment(moment=4.0))
+    model = atvsim.Model(VEH, atvsim.FirmGround(regularisation_speed=WIDE), atvsim.ThrustDrive.equal(100.0), atvsim.SteerMoment(moment=4.0))
     path = export_fmu(model, tmp_path / "p.fmu", x0={"v1x": 1.0}, options=OPTS)
     start = {"vehicle.m1": 90.0, "vehicle.L2H": 0.7, "terrain.mu": 0.5, "x0.v1x": 1.5, "x0.alpha": 0.1}
     out = ["x1", "y1", "theta1", "alpha", "v1x", "w1", "load_margin"]
@@ -143,7 +147,7 @@ def test_parameters_and_initial_state_apply(tmp_path):
 def test_terminal_event_stops_the_fmu_where_simulate_stops(tmp_path):
     """A jump of the reference speed lifts a track end off (the default terminal LiftOff event): simulate
     stops there, and the FMU refuses the next step (FMPy ends the run at the same time)."""
-    model = atvsim.Model(VEH, atvsim.SoftGround(), atvsim.SpeedHold(speed=1.0), atvsim.SteerServo(alpha=0.3))
+    model = atvsim.Model(VEH, atvsim.SoftGround(regularisation_speed=WIDE), atvsim.SpeedHold(speed=1.0), atvsim.SteerServo(alpha=0.3))
     path = export_fmu(model, tmp_path / "lift.fmu", x0={"v1x": 1.0}, options=OPTS)
     steps = {"v_ref": [(0.0, 1.0), (1.0, 1.5)], "alpha_ref": [(0.0, 0.3)]}
     res = atvsim.simulate(model.replace(drive=atvsim.SpeedHold(speed=_table(steps["v_ref"]))), 2.0, dt=H,

@@ -19,6 +19,10 @@ from atvsim.sim.stepper import constant_inputs
 control = pytest.importorskip("control")
 
 VEH = atvsim.preset("paper-fig5")
+#: A wide friction band, m/s: these tests compare two paths or formulations of one model, not the
+#: friction limit; on the converged default band (2e-5 m/s) the in-band sliding speeds make
+#: accelerations and forces stiff to the last digits the comparisons need (docs/theory.md).
+WIDE = 0.02
 
 
 def _open_loop(terrain):
@@ -48,8 +52,8 @@ def _central(f, x, h):
     return J
 
 
-@pytest.mark.parametrize("terrain,loop", [(atvsim.FirmGround(), _open_loop), (atvsim.SoftGround(), _open_loop),
-                                          (atvsim.FirmGround(), _closed_loop)],
+@pytest.mark.parametrize("terrain,loop", [(atvsim.FirmGround(regularisation_speed=WIDE), _open_loop), (atvsim.SoftGround(regularisation_speed=WIDE), _open_loop),
+                                          (atvsim.FirmGround(regularisation_speed=WIDE), _closed_loop)],
                          ids=["firm", "soft", "firm-servo-speed-hold"])
 def test_complex_step_jacobian_matches_finite_differences_with_slope_two(terrain, loop):
     """At a steady turn the central-difference error against the complex-step Jacobian falls 4x per halved
@@ -81,7 +85,7 @@ def test_complex_step_jacobian_matches_finite_differences_with_slope_two(terrain
 def test_plant_jacobian_of_linearize_core_is_the_open_loop_model():
     """linearize_core (the plant alone, inputs u) and the open-loop model (inputs = the track forces and M)
     differentiate the same function: equal A, and B equal column by column."""
-    ter = atvsim.SoftGround()
+    ter = atvsim.SoftGround(regularisation_speed=WIDE)
     model = _open_loop(ter)
     pt = OperatingPoint.steady_turn(model, 0.3, 1.5)
     A, B, names, _ = model_jacobians(model, pt)
@@ -101,7 +105,7 @@ def test_closed_loop_rhs_is_the_simulated_right_hand_side():
     """The function the complex step differentiates equals the simulation's dx/dt bit for bit (moment mode),
     and in prescribed mode when alpha, its rate and acceleration equal the profile's."""
     rng = np.random.default_rng(3)
-    ter = atvsim.FirmGround()
+    ter = atvsim.FirmGround(regularisation_speed=WIDE)
     for drive, steer in ((atvsim.SpeedHold(speed=1.2), atvsim.SteerServo(alpha=0.2)),
                          (atvsim.PowerDrive(power=300.0), atvsim.SteerMoment(moment=5.0)),
                          (atvsim.ThrustDrive.equal(70.0), atvsim.PrescribedSteer(alpha=atvsim.Sine(
@@ -186,7 +190,7 @@ def test_closed_loop_speed_modes_have_their_closed_forms():
     - PI speed hold, dv/dt = (kp e + ki int e) / M, e = v_ref - v: roots of M s^2 + kp s + ki;
     - power drive, dv/dt = (P / v - c_lon M g) / M at P = c_lon M g v: s = -c_lon g / v.
     """
-    ter = atvsim.FirmGround()
+    ter = atvsim.FirmGround(regularisation_speed=WIDE)
     M = VEH.m1 + VEH.m2
     hold = atvsim.Model(VEH, ter, atvsim.SpeedHold(speed=1.0, kp=3.0 * M, ki=2.0 * M), atvsim.SteerMoment())
     ev = np.linalg.eigvals(atvsim.linearize(hold, 1.0).A)
@@ -202,7 +206,7 @@ def test_closed_loop_speed_modes_have_their_closed_forms():
 
 
 def test_prescribed_articulation_is_a_double_integrator_of_its_acceleration():
-    model = atvsim.Model(VEH, atvsim.FirmGround(), atvsim.ThrustDrive(), atvsim.PrescribedSteer(alpha=0.1))
+    model = atvsim.Model(VEH, atvsim.FirmGround(regularisation_speed=WIDE), atvsim.ThrustDrive(), atvsim.PrescribedSteer(alpha=0.1))
     sys = atvsim.linearize(model, 1.0)
     assert sys.input_labels == ["F1L", "F1R", "F2L", "F2R", "alpha_acc"]
     A, B = np.asarray(sys.A), np.asarray(sys.B)
@@ -220,7 +224,7 @@ def test_linear_step_response_matches_the_simulation_to_second_order(case):
     vanish and their error falls 8x."""
     from scipy.linalg import expm
 
-    ter = atvsim.FirmGround()
+    ter = atvsim.FirmGround(regularisation_speed=WIDE)
     model, inp, steps = ((_open_loop(ter), "M", (2.0, 1.0, 0.5)) if case == "moment"
                          else (_closed_loop(ter), "alpha_ref", (0.02, 0.01, 0.005)))
     pt = OperatingPoint.straight(model, 1.0)
@@ -253,7 +257,7 @@ def test_linear_step_response_matches_the_simulation_to_second_order(case):
 
 
 def test_state_space_names_and_outputs():
-    ter = atvsim.FirmGround()
+    ter = atvsim.FirmGround(regularisation_speed=WIDE)
     model = _open_loop(ter)
     st = steady_turn(VEH, ter, 0.3, 1.0)
     sys = atvsim.linearize(model, st)
@@ -271,7 +275,7 @@ def test_state_space_names_and_outputs():
 
 
 def test_bad_requests_are_named():
-    ter = atvsim.FirmGround()
+    ter = atvsim.FirmGround(regularisation_speed=WIDE)
     model = _open_loop(ter)
     pt = OperatingPoint.straight(model, 1.0)
     with pytest.raises(ConfigError, match="states: unknown 'yaw'"):
@@ -298,7 +302,7 @@ def test_eigen_table_and_locus():
     from atvsim.analysis.linearize import eigen_table, plot_eigen_locus
     from atvsim.plot import new_figure
 
-    ter = atvsim.FirmGround()
+    ter = atvsim.FirmGround(regularisation_speed=WIDE)
     model = _open_loop(ter)
     tab = eigen_table(model, [0.5, 1.0])
     assert len(tab) == 14 and tab["converged"].all()

@@ -29,6 +29,10 @@ from atvsim.sim.scenario import scenario_from_dict
 
 BV = preset("bv206-class")
 CYL = Cylinders.preset("bv206-class")
+#: A wide friction band, m/s: these tests compare two paths or formulations of one model, not the
+#: friction limit; on the converged default band (2e-5 m/s) the in-band sliding speeds make
+#: accelerations and forces stiff to the last digits the comparisons need (docs/theory.md).
+WIDE = 0.02
 
 
 # ---------------------------------------------------------------- moment: hydraulic vs prescribed alpha(t)
@@ -67,7 +71,7 @@ def _prescribed_moment(model, t, alpha, rate, acc, y0, thrust):
 
 
 def test_hydraulic_moment_equals_the_moment_the_prescribed_mode_needs():
-    ter = FirmGround()
+    ter = FirmGround(regularisation_speed=WIDE)
     thrust = ter.f_r * (BV.m1 + BV.m2) * 9.80665 / 4
     drive = ThrustDrive(front_left=thrust, front_right=thrust, rear_left=thrust, rear_right=thrust)
     steer = HydraulicSteer(cylinders=CYL, opening=Sine(amplitude=0.8, period=6.0))
@@ -198,7 +202,9 @@ def _pursuit_steady_offset(veh, ter, R, speed, ld, kp=math.inf):
 @pytest.mark.parametrize("actuator", ["hydraulic", "servo"])
 def test_pure_pursuit_on_a_circle_settles_where_the_steady_turn_puts_it(actuator):
     R, speed = 12.0, 3.0  # above the preset's smallest front radius, 5.8 m
-    ter = FirmGround()
+    # (on the default band the hydraulic follower settles into a stick-slip cycle of 0.5 mm, cross track
+    # -0.2145 m against the steady prediction -0.2092 m: measured)
+    ter = FirmGround(regularisation_speed=WIDE)
     path = ReferencePath.from_segments([Straight(5.0), Arc(R, 4 * math.pi)], spacing=0.1)
     act = (HydraulicSteer(cylinders=CYL, alpha=0.0) if actuator == "hydraulic"
            else SteerServo(kp=2e6, kd=2e5, max_angle=0.6))

@@ -42,6 +42,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..core import dynamics as cd
+from ..core import params as P
 from ..core import state as S
 from ..core.linear import closed_loop_rhs
 from ..errors import ConfigError
@@ -125,6 +126,9 @@ def linearize_core(
     """
     if method not in METHODS:
         raise ConfigError(f"method = {method!r}: expected one of {', '.join(METHODS)}")
+    if method == "complex-step" and p[P.TERRAIN_KIND] == P.TERRAIN_SOIL:
+        raise ConfigError("method = 'complex-step': the soil model (SoilGround) is not complex-step "
+                          "differentiable; use method = 'richardson'")
     x0 = np.asarray(x0, dtype=float)
     u0 = np.asarray(u0, dtype=float)
     if x0.shape != (S.N_STATE,) or u0.shape != (S.N_INPUT,):
@@ -237,6 +241,10 @@ def _check_model(model: Model) -> None:
         raise ConfigError(f"model = {model!r}: expected an atvsim.Model")
     if not model.compiled:
         raise ConfigError("terrain: linearisation needs a built-in terrain (FirmGround or SoftGround)")
+    if model.terrain.core_kind == P.TERRAIN_SOIL:
+        raise ConfigError("terrain: linearisation needs FirmGround or SoftGround; on SoilGround the shear law is "
+                          "not complex-step safe and the tracks are driven through their belts (linearize_core "
+                          "differences the core with Richardson extrapolation)")
 
 
 def _solve_turn(model: Model, alpha: float, speed: float, guess: Any = None) -> Any:

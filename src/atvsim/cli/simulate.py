@@ -69,7 +69,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     for ev in res.events:
         print(one_line(f"event: {ev.message}"), file=sys.stderr)
     if plot is not None:
-        _save_sim_plot(res, str(plot), args.force)
+        _save_sim_plot(res, str(plot), args.force, title=f"{sc.name or args.scenario}: {sc.description}".rstrip(": "))
         wrote(plot)
     if args.animate:
         info = res.animate(args.animate, fps=args.fps, speedup=args.speedup, force=args.force)
@@ -78,9 +78,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _save_sim_plot(res: Any, path: str, force: bool) -> None:
+def _save_sim_plot(res: Any, path: str, force: bool, title: str = "") -> None:
     from ..plot import new_figure, save_png
 
-    fig, axes = new_figure(2, 2, figsize=(10, 7.5))
-    res.plot(axes=axes)
+    fig, axes = new_figure(2, 2, figsize=(10, 8.5))
+    res.plot(axes=axes, title=title)
     save_png(fig, path, dpi=150, force=force)

@@ -130,7 +130,7 @@ def simulate_batch(
     if not opts.compiled:
         raise ConfigError(f"method = {opts.method!r}: batches run compiled methods: "
                           f"{', '.join(m for m, i in METHODS.items() if i.backend == 'compiled')}")
-    cb.check_model(model, opts.method)
+    cb.check_model(model, opts)
     t_end = v.real("t_end", t_end, gt=0, le=MAX_T_END, unit="s")
     mem = v.real("max_memory", max_memory, gt=0, unit="bytes")
     if invalid not in ("raise", "record"):
@@ -155,7 +155,7 @@ def simulate_batch(
         if key not in cache:
             try:
                 m, x0r = model.with_parameters(values, where=f"run {r}")
-                cb.check_model(m, opts.method)
+                cb.check_model(m, opts)
                 cache[key] = (m, m.initial_state({**(x0 or {}), **x0r} or None))
             except ConfigError as exc:
                 if invalid == "raise":

@@ -67,6 +67,19 @@ _unit(("cross_track",), "m", "m", "cross-track error (+ left of the path)")
 _unit(("heading_error", "alpha_ref"), "rad", "rad", "path follower: heading error, commanded articulation")
 _unit(("path_s",), "m", "m", "arc length of the projection on the path")
 _unit(("speed_cap",), "m/s", "m_s", "speed cap of the path ahead")
+for _t in ("1L", "1R", "2L", "2R"):  # drives on soil (atvsim.core.controls.SOIL_OUTPUT_NAMES)
+    _unit((f"slip_{_t}",), "1", "", "track slip (vt - v) / max(|vt|, |v|); 1 - v / vt when driving")
+    _unit((f"belt_speed_{_t}", f"vt_{_t}"), "m/s", "m_s", "belt speed relative to the body")
+    _unit((f"thrust_{_t}",), "N", "N", "shear thrust of the soil on the track")
+    _unit((f"compaction_{_t}",), "N", "N", "Bekker compaction resistance of the track")
+    _unit((f"sinkage_{_t}",), "m", "m", "Bekker sinkage of the track")
+    _unit((f"sprocket_torque_{_t}",), "N m", "Nm", "sprocket torque")
+    _unit((f"sprocket_power_{_t}",), "W", "W", "sprocket power")
+_unit(("drawbar_pull",), "N", "N", "net longitudinal ground force of the four tracks (shear - compaction)")
+_unit(("tractive_efficiency",), "1", "", "power of the ground forces on the hulls / sprocket power (0 where either is not positive)")
+_unit(("sprocket_power",), "W", "W", "total sprocket power")
+_unit(("sliding_power",), "W", "W", "power dissipated by the belts' sliding over the soil")
+_unit(("compaction_power",), "W", "W", "power spent on compaction")
 for _k in (1, 2):
     for _s in ("L", "R"):
         _unit((f"res{_k}{_s}_Fx", f"res{_k}{_s}_Fy"), "N", "N", "ground force on the track, body frame")
@@ -287,7 +300,7 @@ class TimeResponse:
         ax : matplotlib Axes (a sequence of 4 for the dynamics panels), optional
             Drawn on if given; otherwise a new figure. ``axes=`` is accepted too.
         **kw
-            Passed to the plot function (e.g. ``label`` for a path).
+            Passed to the plot function (``label`` for a path, ``title`` for a dynamic run).
 
         Returns
         -------
@@ -301,5 +314,5 @@ class TimeResponse:
             return pl.plot_traces(self, ax=ax, **kw)
         if self.kind == "path":
             return pl.plot_path(self, ax=ax, **kw)
-        return pl.plot_simulation(self, axes=ax)
+        return pl.plot_simulation(self, axes=ax, **kw)
 

@@ -40,7 +40,8 @@ from ..core import integrate as ci
 from ..core import outputs as co
 from ..core import state as S
 from ..errors import ConfigError, SimulationError
-from ..model.drivers import PowerDrive, PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
+from ..model.drivers import (PowerDrive, PrescribedSteer, SpeedHold, SprocketTorqueDrive, SteerMoment, SteerServo,
+                             ThrustDrive, TrackSpeedDrive)
 from ..model.profiles import Constant
 from .assembly import Model, named_state
 from .compiled import check_model, event_records, failure_message, step_settings
@@ -81,6 +82,9 @@ class InputSpec:
     ge: float = -math.inf
 
 
+_WHERE = ("front-left", "front-right", "rear-left", "rear-right")
+_FIELDS = ("front_left", "front_right", "rear_left", "rear_right")
+
 #: Settable inputs by drive and steering class (see the module docstring).
 INPUTS: dict[type, tuple[InputSpec, ...]] = {
     ThrustDrive: tuple(InputSpec(n, "N", f"driving force of the {w} track", "drive", f, s) for n, w, f, s in (
@@ -89,6 +93,11 @@ INPUTS: dict[type, tuple[InputSpec, ...]] = {
     SpeedHold: (InputSpec("v_ref", "m/s", "reference forward speed of the speed hold", "drive", "speed",
                           C.OFF_SPEED, ge=0.0),),
     PowerDrive: (InputSpec("P", "W", "power delivered at the tracks", "drive", "power", C.OFF_POWER, ge=0.0),),
+    TrackSpeedDrive: tuple(InputSpec(f"vt_{tag}", "m/s", f"belt speed of the {w} track", "drive", f, C.OFF_TRACK_FL + k)
+                           for k, (tag, w, f) in enumerate(zip(C.TRACK_TAGS, _WHERE, _FIELDS))),
+    SprocketTorqueDrive: tuple(InputSpec(f"torque_{tag}", "N m", f"sprocket torque of the {w} track", "drive", f,
+                                         C.OFF_TRACK_FL + k)
+                               for k, (tag, w, f) in enumerate(zip(C.TRACK_TAGS, _WHERE, _FIELDS))),
     SteerMoment: (InputSpec("M", "N m", "steer moment (+ on the front unit)", "steer", "moment", C.OFF_STEER),),
     SteerServo: (InputSpec("alpha_ref", "rad", "reference articulation angle of the servo", "steer", "alpha",
                            C.OFF_STEER),),
@@ -199,7 +208,7 @@ class Stepper:
         if not opts.compiled:
             raise ConfigError(f"method = {opts.method!r}: the stepper needs a compiled method ("
                               + ", ".join(m for m, i in METHODS.items() if i.backend == "compiled") + ")")
-        check_model(model, opts.method)
+        check_model(model, opts)
         self.t = v.real("t0", t0)
         x = model.initial_state(x0)
         self.model, values = constant_inputs(model, t=self.t)
