@@ -48,6 +48,12 @@ Usage::
     python benchmarks/mutation.py G1 D5 --verbose             # some of them, with pytest's output on survival
     python benchmarks/mutation.py --area events
     python benchmarks/mutation.py --report /tmp/mut.jsonl     # the score of a log
+
+A full run takes about 40 minutes on two shared cores (run it under ``nice -n 10``); each mutation
+costs 2-10 s uncompiled, 30-60 s when its first stage needs numba, 1-2 min more for a survivor's
+second stage.
+
+Score (2026-12-14, main merged, ``--report`` of the log): SCORE_LINE
 """
 
 from __future__ import annotations
@@ -208,8 +214,8 @@ MUTATIONS: list[Mutation] = [
       MARGIN, F_OUT),
     M("D11", "core", "core/dynamics.py", "- d2 * c2y - msteer - d2 * w2y", "- d2 * c2y + msteer - d2 * w2y",
       NE, F_DYN, why="the steer moment on the rear unit"),
-    M("D12", "core", "core/dynamics.py", "ground_basis(p, 1, v2x, v2y, w2, basis, 9)",
-      "ground_basis(p, 1, v2x, v2y, w1, basis, 9)", NE, F_DYN),
+    M("D12", "core", "core/dynamics.py", "ground_basis(p, 1, v2x, v2y, w2, vl2, vr2, basis, 9)",
+      "ground_basis(p, 1, v2x, v2y, w1, vl2, vr2, basis, 9)", NE, F_DYN),
     M("D13", "core", "core/dynamics.py", "b = unit_min_load_margin(kind, m2, gn, L2, n2, p[P.B], mx2, my2)",
       "b = unit_min_load_margin(kind, m2, gn, L1, n1, p[P.B], mx2, my2)", MARGIN, F_OUT),
     M("D14", "core", "core/dynamics.py", "mx1 = h1 * q1y + hH * fy", "mx1 = h2 * q1y + hH * fy", NE, F_DYN),
@@ -247,12 +253,12 @@ MUTATIONS: list[Mutation] = [
       "    for r in range(2, n):\n        acc = b[r]\n",
       _t("test_compiled.py", "test_lu_solves_like_lapack_and_reports_singular_matrices"), F_INTEG),
     M("I9", "core", "core/summary.py",
-      "acc[ACC_MIN_MARGIN] = min(acc[ACC_MIN_MARGIN], C.load_margin(p, c, xe, u, z))\n    acc[ACC_POWER] = C.track_power",
-      "acc[ACC_MIN_MARGIN] = acc[ACC_MIN_MARGIN]\n    acc[ACC_POWER] = C.track_power",
+      "acc[ACC_MIN_MARGIN] = min(acc[ACC_MIN_MARGIN], C.load_margin(p, c, xe, u, z))\n    acc[ACC_POWER] = C.drive_power",
+      "acc[ACC_MIN_MARGIN] = acc[ACC_MIN_MARGIN]\n    acc[ACC_POWER] = C.drive_power",
       ev("test_batch_rows_report_the_jump_event"), F_INTEG, why="a breakpoint's right limit left out of the minimum"),
     M("I10", "core", "core/steppers.py", "G4_B1, G4_B2, G4_B3, G4_B4 = 19.0 / 9.0, 0.5, 25.0 / 108.0, 125.0 / 108.0",
       "G4_B1, G4_B2, G4_B3, G4_B4 = 19.0 / 9.0, 0.5, 25.0 / 108.0, 125.0 / 180.0", ORDERS, F_INTEG, jit=True),
-    M("I11", "core", "core/summary.py", "    acc[ACC_POWER] = C.track_power(p, xe, u)\n\n\n@jit\ndef summary_advance",
+    M("I11", "core", "core/summary.py", "    acc[ACC_POWER] = C.drive_power(p, c, xe, u, z)\n\n\n@jit\ndef summary_advance",
       "\n\n@jit\ndef summary_advance", _t("test_drivers.py", "test_energy_with_unequal_thrusts"), F_INTEG,
       why="the power does not restart from a breakpoint's right limit"),
     # ------------------------------------------------------------------ drivers: the one law in core/controls.py
@@ -274,7 +280,8 @@ MUTATIONS: list[Mutation] = [
     M("C9", "drivers", "core/controls.py", "        rate = e\n", "        rate = -e\n",
       _t("test_drivers.py", "test_default_speed_hold_is_critically_damped[LSODA-accelerating]"), F_DRIVERS,
       why="the speed-error integral integrates -e"),
-    M("C10", "drivers", "core/controls.py", "total = rmin(rmax(total, -mt), mt)", "total = rmin(rmax(total, 0.0), mt)",
+    M("C10", "drivers", "core/controls.py", "mt = c[MAX_THRUST]\n            total = rmin(rmax(total, -mt), mt)",
+      "mt = c[MAX_THRUST]\n            total = rmin(rmax(total, 0.0), mt)",
       BITWISE + _t("test_drivers.py", "test_default_speed_hold_is_critically_damped[LSODA-braking]"), F_DRIVERS,
       why="the speed hold never brakes"),
     M("C11", "drivers", "core/controls.py", "total = rmin(power / rmax(xe[S.V1X], c[MIN_SPEED]), c[MAX_THRUST])",
@@ -301,8 +308,8 @@ MUTATIONS: list[Mutation] = [
     M("C20", "drivers", "core/controls.py", "return c[ov + i] + slope * (t - c[ot + i]), slope, 0.0",
       "return c[ov + i] + slope * (t - c[ot + i + 1]), slope, 0.0", PROFILES, F_DRIVERS),
     # ------------------------------------------------------------------ drivers: description and packing
-    M("R2", "drivers", "model/drivers.py", "return (4.0 * mass if self.kp is None",
-      "return (2.0 * mass if self.kp is None", _t("test_drivers.py", "test_speed_hold_gains_and_limit"), F_DRIVERS),
+    M("R2", "drivers", "model/drivers.py", "            dkp = dki = 4.0 * mass\n",
+      "            dkp = dki = 2.0 * mass\n", _t("test_drivers.py", "test_speed_hold_gains_and_limit"), F_DRIVERS),
     M("R3", "drivers", "model/drivers.py", "return float(terrain.coefficients[1] * (vehicle.m1 + vehicle.m2) * gravity)",
       "return float(terrain.coefficients[0] * (vehicle.m1 + vehicle.m2) * gravity)",
       _t("test_drivers.py", "test_speed_hold_gains_and_limit"), F_DRIVERS, why="feed-forward from c_lat"),
@@ -311,9 +318,9 @@ MUTATIONS: list[Mutation] = [
       F_DRIVERS),
     M("R7", "drivers", "model/drivers.py",
       "pk.set(C.MAX_THRUST, self.max_thrust)\n        pk.set(C.FRONT_SHARE, self.split.front_share)\n"
-      "        pk.set(C.DIFFERENTIAL, self.split.differential)\n        pk.profile(C.OFF_SPEED",
+      "        pk.set(C.DIFFERENTIAL, self.split.differential)\n        pk.set(C.ACTUATOR",
       "pk.set(C.MAX_THRUST, self.max_thrust)\n        pk.set(C.FRONT_SHARE, self.split.front_share)\n"
-      "        pk.set(C.DIFFERENTIAL, -self.split.differential)\n        pk.profile(C.OFF_SPEED",
+      "        pk.set(C.DIFFERENTIAL, -self.split.differential)\n        pk.set(C.ACTUATOR",
       BITWISE, F_DRIVERS, why="the speed hold packs the differential with the wrong sign"),
     M("R8", "drivers", "model/drivers.py", "pk.set(C.KP, kp)\n        pk.set(C.KI, ki)",
       "pk.set(C.KP, ki)\n        pk.set(C.KI, kp)", BITWISE, F_DRIVERS),
@@ -454,8 +461,8 @@ MUTATIONS: list[Mutation] = [
     M("O18", "io", "core/outputs.py", "row[10] = z[S.DW1] - dda", "row[10] = z[S.DW1] + dda", _t("test_outputs.py"),
       F_OUT, why="the rear yaw acceleration"),
     M("O19", "io", "sim/assembly.py",
-      'contact_series(p, XE, Z, O[:, co.OUTPUT_NAMES.index("alpha_acc")].copy(), forces, loads)',
-      'contact_series(p, XE, Z, O[:, co.OUTPUT_NAMES.index("dw1")].copy(), forces, loads)', MARGIN, F_OUT,
+      'dda = O[:, co.OUTPUT_NAMES.index("alpha_acc")].copy()',
+      'dda = O[:, co.OUTPUT_NAMES.index("dw1")].copy()', MARGIN, F_OUT,
       why="the per-wheel loads with the wrong articulation acceleration"),
     # ------------------------------------------------------------------ files, scenarios, command line, packing
     M("O4", "io", "sim/results.py", 'float_format="%.10g"', 'float_format="%.5g"',
