@@ -595,7 +595,7 @@ MUTATIONS: list[Mutation] = [
       why="a real step in the complex-step input Jacobian"),
     # ------------------------------------------------------------------ input checks, batches
     M("V1", "io", "_validate.py", "(gt is not None and not x > gt)", "(gt is not None and not x >= gt)",
-      _t("test_profiles.py", "test_parse_errors[ramp:0:1:0-ramp.duration = 0.0]"), F_VAL,
+      _t("test_bad_inputs.py", "test_strict_bounds_exclude_their_limit_and_inclusive_ones_include_it"), F_VAL,
       why="a strict bound admits its limit"),
     M("B1", "io", "sim/batch.py", "key = tuple(values.items())", "key = ()", _t("test_batch.py"), F_BATCH,
       why="every run reuses the first run's model"),

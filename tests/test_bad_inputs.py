@@ -256,3 +256,14 @@ def test_a_reader_that_stops_reading_ends_the_command_quietly(argv, monkeypatch,
         assert main(argv) == 141
         monkeypatch.undo()
     assert capsys.readouterr().err == ""
+
+
+def test_strict_bounds_exclude_their_limit_and_inclusive_ones_include_it():
+    """`gt`/`lt` are strict (> and <), `ge`/`le` inclusive, as the message states; a value at a strict
+    limit is refused with one line naming the field, the value and the range."""
+    from atvsim._validate import real
+
+    assert real("a", 0.0, ge=0) == 0.0 and real("a", 1.0, le=1) == 1.0 and real("a", 1e-300, gt=0) == 1e-300
+    for kw, sign in (({"gt": 0.0}, ">"), ({"lt": 0.0}, "<")):
+        with pytest.raises(ConfigError, match=rf"^a = 0.0: out of range, allowed {sign} 0 m$"):
+            real("a", 0.0, unit="m", **kw)
