@@ -132,7 +132,7 @@ def test_events_of_one_step_are_recorded_in_time_order(method):
     limit is reached at 1.3307 s (alpha = 0.25 t, closed form). Recorded in time order, although
     the articulation limit comes first in the core's event order."""
     t_stall, t_art = 1.3304, 1.3307
-    res = run(method, VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=Ramp(start=0.0, stop=1.0, duration=4.0)),
+    res = run(method, VEH, FirmGround(regularisation_speed=EPS), SpeedHold(speed=1.0), PrescribedSteer(alpha=Ramp(start=0.0, stop=1.0, duration=4.0)),
               2.0, (ArticulationLimit(limit=0.25 * t_art, terminal=False), Stall(speed=5.0, after=t_stall, terminal=False)),
               dt=0.5)
     assert res.status == "completed"
@@ -182,7 +182,7 @@ def test_a_thrust_step_at_a_breakpoint_gives_the_closed_form_speed(method):
     A step that used the inputs after the jump at its end (no left limit) misses this by ~1e-4 m/s."""
     step = Step(time=1.0, before=0.0, after=40.0)
     drive = ThrustDrive(front_left=step, front_right=step, rear_left=step, rear_right=step)
-    res = run(method, VEH, FirmGround(), drive, PrescribedSteer(alpha=0.0), 2.0, (), x0={"v1x": V0}, dt=0.05)
+    res = run(method, VEH, FirmGround(regularisation_speed=EPS), drive, PrescribedSteer(alpha=0.0), 2.0, (), x0={"v1x": V0}, dt=0.05)
     m = VEH.m1 + VEH.m2
     t = res.time
     v1 = V0 - F_R * G * 1.0
