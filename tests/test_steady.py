@@ -61,9 +61,9 @@ def test_steady_kinematic_outputs_mean_what_they_say(terrain):
     vjx, vjy = vx1, vy1 - w * VEH.L1H
     vx2 = math.cos(a) * vjx - math.sin(a) * vjy
     vy2 = math.sin(a) * vjx + math.cos(a) * vjy - w * VEH.L2H
-    assert abs(vy1) > 1e-3 and abs(vy2) > 1e-3 and abs(vy1 - vy2) > 1e-3  # both units slip, differently
+    assert abs(vy1) > 1e-3 and abs(vy1 - vy2) > 1e-3  # the units slip differently (firm: the rear barely)
     assert (st.beta1, st.beta2) == pytest.approx((math.atan2(vy1, vx1), math.atan2(vy2, vx2)), abs=1e-12)
-    assert (st.D1, st.D2) == pytest.approx((-vy1 / w, -vy2 / w), rel=1e-12)
+    assert (st.D1, st.D2) == pytest.approx((-vy1 / w, -vy2 / w), rel=1e-9, abs=1e-12)
     assert (st.R1, st.R2) == pytest.approx((math.hypot(vx1, vy1) / abs(w), math.hypot(vx2, vy2) / abs(w)), rel=1e-12)
     hb = VEH.B / 2
     slip = (math.atan2(vy1, vx1 - w * hb), math.atan2(vy1, vx1 + w * hb), math.atan2(vy2, vx2 - w * hb),
