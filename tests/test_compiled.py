@@ -288,13 +288,14 @@ def test_lu_solves_like_lapack_and_reports_singular_matrices():
             A = rng.normal(size=(n, n))
             A[0, 0] = 0.0  # forces a row exchange
             b = rng.normal(size=n)
-            LU, piv, y = A.copy(), np.zeros(n), b.copy()
-            assert lu_factor(LU, piv, n)
-            lu_solve(LU, piv, y, n)
+            o = int(rng.integers(0, 4))  # the matrix at an offset in a flat scratch array
+            LU, piv, y = np.concatenate([rng.normal(size=o), A.ravel()]), np.zeros(n + 2), b.copy()
+            assert lu_factor(LU, o, piv, 2, n)
+            lu_solve(LU, o, piv, 2, y, n)
             assert np.allclose(y, np.linalg.solve(A, b), rtol=1e-10, atol=1e-12)
-    S2 = np.array([[1.0, 2.0], [2.0, 4.0]])
-    assert not lu_factor(S2.copy(), np.zeros(2), 2)
-    assert not lu_factor(np.array([[np.nan, 1.0], [1.0, 1.0]]), np.zeros(2), 2)
+    S2 = np.array([1.0, 2.0, 2.0, 4.0])
+    assert not lu_factor(S2.copy(), 0, np.zeros(2), 0, 2)
+    assert not lu_factor(np.array([np.nan, 1.0, 1.0, 1.0]), 0, np.zeros(2), 0, 2)
 
 
 @pytest.mark.parametrize("method", ["LSODA", "ros4"])

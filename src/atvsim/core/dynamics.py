@@ -228,14 +228,15 @@ def residual_cs(p, x, u, z, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, out):
 
 
 @inline
-def solve_small(A, b, n, piv):
+def solve_small(a, o, b, n, piv, po):
     """Solve A y = b in place (LU with partial pivoting, :mod:`atvsim.core.linalg`); b holds y.
 
-    ``piv`` is scratch for ``n`` pivot rows. Returns False if the matrix is singular.
+    ``A`` is the ``n x n`` matrix stored row by row at ``a[o:]``; ``piv[po:]``
+    is scratch for ``n`` pivot rows. Returns False if the matrix is singular.
     """
-    if not lu_factor(A, piv, n):
+    if not lu_factor(a, o, piv, po, n):
         return False
-    lu_solve(A, piv, b, n)
+    lu_solve(a, o, piv, po, b, n)
     return True
 
 
@@ -256,25 +257,138 @@ def solve_unknowns_from_basis(p, x, u, mode, basis, z):
 
 
 #: Scratch floats needed by :func:`solve_unknowns_ws` (after an 18-float ground basis):
-#: the 6x6 matrix, two residuals, six pivot rows.
+#: the 6x6 matrix (row by row), two residuals, six pivot rows.
 WORKSPACE_SIZE = 36 + 12 + 6
+WS_MATRIX = 0
+WS_R0 = 36
+WS_R1 = 42
+WS_PIV = 48
 
 
 @inline
 def solve_unknowns_ws(p, x, u, mode, basis, z, ws):
     """:func:`solve_unknowns_from_basis` with caller-owned scratch ``ws`` (WORKSPACE_SIZE floats).
 
-    The residual is affine in ``z``: its value at 0 and its six columns give
-    the 6x6 system (cos and sin of alpha computed once).
+    The residual is affine in ``z``: its value at 0 (one residual evaluation)
+    and its matrix, assembled column by column in closed form
+    (`system_matrix`), give the 6x6 system; cos and sin of alpha are
+    computed once.
     """
+    return solve_unknowns_at(p, x, u, mode, basis, z, ws, 0)
+
+
+@inline
+def solve_unknowns_at(p, x, u, mode, basis, z, ws, o):
+    """:func:`solve_unknowns_ws` with its scratch at ``ws[o : o + WORKSPACE_SIZE]`` (no array views)."""
     n = S.N_UNKNOWN
-    A = ws[0:36].reshape((n, n))
-    r0 = ws[36:42]
-    r1 = ws[42:48]
-    piv = ws[48:54]
     ca = cos(x[S.ALPHA])
     sa = sin(x[S.ALPHA])
     gr1x, gr1y, gr2x, gr2y = slope_gravity(p, x[S.THETA1], ca, sa)
+    r0 = ws[o + WS_R0 : o + WS_R0 + n]
+    for i in range(n):
+        z[i] = 0.0
+    residual_cs(p, x, u, z, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, r0)
+    for i in range(n):
+        z[i] = -r0[i]
+    system_matrix(p, x, mode, basis, ca, sa, ws, o + WS_MATRIX)
+    return solve_small(ws, o + WS_MATRIX, z, n, ws, o + WS_PIV)
+
+
+@inline
+def system_matrix(p, x, mode, basis, ca, sa, a, o):
+    """The matrix of the affine residual, ``A[i, k] = d residual_i / d z_k``, in closed form, into ``a[o + 6 i + k]``.
+
+    Column ``k`` is the residual's linear part (`residual_cs` without the
+    terms that do not depend on ``z``: velocity products, thrusts, the ground
+    force at zero load moments, gravity) along the unit vector ``e_k``,
+    propagated through the same relations: the body accelerations, the joint
+    force in the rear frame, the load moments (the inertial force at the CG
+    height, or the paper's centrifugal force), the ground forces' load
+    derivatives (``basis[3:9]``, ``basis[12:18]``) and, in the paper
+    formulation, the centrifugal force in the equations and the ICR moment
+    arms. Equal to the difference of two residual evaluations
+    (`seven_evaluation_matrix`) to rounding, without its cancellation.
+    """
+    m1, I1, L1H, _, h1, _ = unit_block(p, 0)
+    m2, I2, L2H, _, h2, _ = unit_block(p, 1)
+    hH = p[P.HH]
+    v1x, v1y, w1 = x[S.V1X], x[S.V1Y], x[S.W1]
+    dalpha = x[S.DALPHA]
+    w2 = w1 - dalpha
+    vhy = v1y - w1 * L1H
+    v2x = v1x * ca - vhy * sa
+    v2y = v1x * sa + vhy * ca - w2 * L2H
+    # d(phi_i)/d(a) of the paper's centrifugal force: phi_i = w_i + (dv_y v_x - v_y dv_x) / v^2
+    s1 = v1x * v1x + v1y * v1y
+    s2 = v2x * v2x + v2y * v2y
+    k1x = k1y = k2x = k2y = 0.0 * v1x
+    if s1.real > 0.0:
+        k1x, k1y = -v1y / s1, v1x / s1
+    if s2.real > 0.0:
+        k2x, k2y = -v2y / s2, v2x / s2
+    cen_loads = p[P.PAPER_CENTRIFUGAL_LOADS] > 0.5
+    cen = p[P.PAPER_CENTRIFUGAL] > 0.5
+    d1 = d2 = 0.0 * v1x
+    if p[P.PAPER_ICR_MOMENTS] > 0.5:
+        d1 = icr_offset(v1y, w1, p[P.L1])
+        d2 = icr_offset(v2y, w2, p[P.L2])
+    prescribed = mode == S.MODE_PRESCRIBED
+    n = S.N_UNKNOWN
+    for k in range(n):
+        # the unit direction e_k in the primitive unknowns
+        e_dv1x = 1.0 if k == S.DV1X else 0.0
+        e_dv1y = 1.0 if k == S.DV1Y else 0.0
+        e_dw1 = 1.0 if k == S.DW1 else 0.0
+        e_z3 = 1.0 if k == S.DDALPHA_OR_M else 0.0
+        e_dda = 0.0 if prescribed else e_z3
+        e_ms = e_z3 if prescribed else 0.0
+        e_fx = 1.0 if k == S.JOINT_FX else 0.0
+        e_fy = 1.0 if k == S.JOINT_FY else 0.0
+        # body accelerations (3)-(5), joint force on the rear unit
+        a1x, a1y = e_dv1x, e_dv1y
+        ahy = a1y - e_dw1 * L1H
+        a2x = a1x * ca - ahy * sa
+        a2y = a1x * sa + ahy * ca - (e_dw1 - e_dda) * L2H
+        f2x = -(ca * e_fx - sa * e_fy)
+        f2y = -(sa * e_fx + ca * e_fy)
+        # the paper's centrifugal force along e_k (its linear part: through d(beta)/dt)
+        p1 = k1x * a1x + k1y * a1y
+        p2 = k2x * a2x + k2y * a2y
+        c1x, c1y, c2x, c2y = m1 * p1 * v1y, -m1 * p1 * v1x, m2 * p2 * v2y, -m2 * p2 * v2x
+        if cen_loads:
+            q1x, q1y, q2x, q2y = c1x, c1y, c2x, c2y
+        else:
+            q1x, q1y, q2x, q2y = -m1 * a1x, -m1 * a1y, -m2 * a2x, -m2 * a2y
+        mx1 = h1 * q1y + hH * e_fy
+        my1 = h1 * q1x + hH * e_fx
+        mx2 = h2 * q2y + hH * f2y
+        my2 = h2 * q2x + hH * f2x
+        g1x = mx1 * basis[3] + my1 * basis[6]
+        g1y = mx1 * basis[4] + my1 * basis[7]
+        g1z = mx1 * basis[5] + my1 * basis[8]
+        g2x = mx2 * basis[12] + my2 * basis[15]
+        g2y = mx2 * basis[13] + my2 * basis[16]
+        g2z = mx2 * basis[14] + my2 * basis[17]
+        if not cen:
+            c1x = c1y = c2x = c2y = 0.0 * v1x
+        a[o + k] = m1 * a1x - (g1x + e_fx + c1x)
+        a[o + n + k] = m1 * a1y - (g1y + e_fy + c1y)
+        a[o + 2 * n + k] = I1 * e_dw1 - (g1z - d1 * g1y - (L1H + d1) * e_fy - d1 * c1y + e_ms)
+        a[o + 3 * n + k] = m2 * a2x - (g2x + f2x + c2x)
+        a[o + 4 * n + k] = m2 * a2y - (g2y + f2y + c2y)
+        a[o + 5 * n + k] = I2 * (e_dw1 - e_dda) - (g2z - d2 * g2y + (L2H - d2) * f2y - d2 * c2y - e_ms)
+
+
+@inline
+def seven_evaluation_matrix(p, x, u, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, a, o, r0, r1, z):
+    """The residual at 0 into ``r0`` and its matrix from seven evaluations, ``A[:, k] = residual(e_k) - r0``.
+
+    Exact for the affine residual up to the cancellation of the subtraction
+    (the assembly before `system_matrix`; kept as a test reference). The
+    matrix goes row by row into ``a[o:]``; ``r1`` and ``z`` are scratch
+    (``z`` is left at 0).
+    """
+    n = S.N_UNKNOWN
     for i in range(n):
         z[i] = 0.0
     residual_cs(p, x, u, z, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, r0)
@@ -283,10 +397,51 @@ def solve_unknowns_ws(p, x, u, mode, basis, z, ws):
         residual_cs(p, x, u, z, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, r1)
         z[k] = 0.0
         for i in range(n):
-            A[i, k] = r1[i] - r0[i]
+            a[o + i * n + k] = r1[i] - r0[i]
+
+
+@inline
+def solve_unknowns_ws_reference(p, x, u, mode, basis, z, ws):
+    """:func:`solve_unknowns_ws` with the matrix of `seven_evaluation_matrix` (a test reference)."""
+    n = S.N_UNKNOWN
+    r0 = ws[WS_R0 : WS_R0 + n]
+    ca = cos(x[S.ALPHA])
+    sa = sin(x[S.ALPHA])
+    gr1x, gr1y, gr2x, gr2y = slope_gravity(p, x[S.THETA1], ca, sa)
+    seven_evaluation_matrix(p, x, u, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, ws, WS_MATRIX, r0,
+                            ws[WS_R1 : WS_R1 + n], z)
     for i in range(n):
         z[i] = -r0[i]
-    return solve_small(A, z, n, piv)
+    return solve_small(ws, WS_MATRIX, z, n, ws, WS_PIV)
+
+
+@jit
+def system_matrices(p, x, u, mode, A_direct, A_seven):
+    """Both assemblies of the 6x6 matrix at state ``x`` into (6, 6) arrays (tests):
+    `system_matrix` and `seven_evaluation_matrix`."""
+    n = S.N_UNKNOWN
+    basis = np.empty(18, x.dtype)
+    fill_basis(p, x, basis)
+    ca, sa = cos(x[S.ALPHA]), sin(x[S.ALPHA])
+    gr1x, gr1y, gr2x, gr2y = slope_gravity(p, x[S.THETA1], ca, sa)
+    a = np.empty(n * n, x.dtype)
+    system_matrix(p, x, mode, basis, ca, sa, a, 0)
+    b = np.empty(n * n, x.dtype)
+    seven_evaluation_matrix(p, x, u, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, b, 0, np.empty(n, x.dtype),
+                            np.empty(n, x.dtype), np.empty(n, x.dtype))
+    for i in range(n):
+        for k in range(n):
+            A_direct[i, k] = a[i * n + k]
+            A_seven[i, k] = b[i * n + k]
+
+
+@jit
+def solve_unknowns_reference(p, x, u, mode, z):
+    """:func:`solve_unknowns` with the seven-evaluation matrix (`solve_unknowns_ws_reference`; tests)."""
+    basis = np.empty(18, x.dtype)
+    fill_basis(p, x, basis)
+    ws = np.empty(WORKSPACE_SIZE, x.dtype)
+    return solve_unknowns_ws_reference(p, x, u, mode, basis, z, ws)
 
 
 @inline
@@ -294,7 +449,7 @@ def rhs_ws(p, x, u, mode, dx, z, ws):
     """:func:`rhs` with caller-owned scratch ``ws`` (18 + WORKSPACE_SIZE floats); no allocation."""
     basis = ws[0:18]
     fill_basis(p, x, basis)
-    ok = solve_unknowns_ws(p, x, u, mode, basis, z, ws[18:])
+    ok = solve_unknowns_at(p, x, u, mode, basis, z, ws, 18)
     state_derivative(p, x, u, mode, z, dx)
     dx[S.SPEED_ERROR_INTEGRAL] = 0.0
     return ok

@@ -3,8 +3,12 @@
 The one Gaussian elimination of the core: the dynamics solve one 6x6 system
 per right-hand-side evaluation (`atvsim.core.dynamics.solve_small`), the
 Rosenbrock steppers factor ``I - gamma h J`` once per step and solve with it
-several times (`atvsim.core.steppers`). Scalar loops, no allocation; the
-pivot rows are stored in a caller-owned array of floats or integers.
+several times (`atvsim.core.steppers`). Scalar loops, no allocation.
+
+The matrix is stored row by row in a flat array at an offset (``a[o + i n + j]``
+is row ``i``, column ``j``), so a caller's scratch array holds it without
+creating views; the pivot rows are stored in a caller-owned array of floats
+(or integers) at an offset too.
 """
 
 from __future__ import annotations
@@ -15,49 +19,56 @@ from ._jit import inline
 
 
 @inline
-def lu_factor(A, piv, n):
-    """Factor ``P A = L U`` in place (partial pivoting); ``piv[k]`` is the row swapped with row ``k``.
+def lu_factor(a, o, piv, po, n):
+    """Factor ``P A = L U`` in place (partial pivoting); ``piv[po + k]`` is the row swapped with row ``k``.
 
-    ``L`` (unit diagonal, below) and ``U`` (on and above the diagonal) overwrite
-    ``A[:n, :n]``. Returns False if a pivot is zero or not finite (singular).
+    ``A`` is the ``n x n`` matrix at ``a[o : o + n * n]``, row-major. ``L``
+    (unit diagonal, below) and ``U`` (on and above the diagonal) overwrite it.
+    Returns False if a pivot is zero or not finite (singular).
     """
     for k in range(n):
+        rk = o + k * n
         p = k
-        big = abs(A[k, k])
+        big = abs(a[rk + k])
         for r in range(k + 1, n):
-            a = abs(A[r, k])
-            if a > big:
-                big = a
+            v = abs(a[o + r * n + k])
+            if v > big:
+                big = v
                 p = r
-        piv[k] = p
+        piv[po + k] = p
         if big == 0.0 or not big < math.inf:
             return False
         if p != k:
+            rp = o + p * n
             for j in range(n):
-                A[k, j], A[p, j] = A[p, j], A[k, j]
+                a[rk + j], a[rp + j] = a[rp + j], a[rk + j]
+        inv = 1.0 / a[rk + k]
         for r in range(k + 1, n):
-            f = A[r, k] / A[k, k]
-            A[r, k] = f
+            rr = o + r * n
+            f = a[rr + k] * inv
+            a[rr + k] = f
             if f != 0.0:
                 for j in range(k + 1, n):
-                    A[r, j] -= f * A[k, j]
+                    a[rr + j] -= f * a[rk + j]
     return True
 
 
 @inline
-def lu_solve(A, piv, b, n):
-    """Solve ``A y = b`` with the factors of `lu_factor`; ``b`` holds ``y`` on return."""
+def lu_solve(a, o, piv, po, b, n):
+    """Solve ``A y = b`` with the factors of `lu_factor` (same ``a, o, piv, po``); ``b`` holds ``y`` on return."""
     for k in range(n):
-        p = int(piv[k].real)  # .real: the pivots may sit in a complex scratch array (complex step)
+        p = int(piv[po + k].real)  # .real: the pivots may sit in a complex scratch array (complex step)
         if p != k:
             b[k], b[p] = b[p], b[k]
     for r in range(1, n):
+        rr = o + r * n
         acc = b[r]
         for j in range(r):
-            acc -= A[r, j] * b[j]
+            acc -= a[rr + j] * b[j]
         b[r] = acc
     for r in range(n - 1, -1, -1):
+        rr = o + r * n
         acc = b[r]
         for j in range(r + 1, n):
-            acc -= A[r, j] * b[j]
-        b[r] = acc / A[r, r]
+            acc -= a[rr + j] * b[j]
+        b[r] = acc / a[rr + r]

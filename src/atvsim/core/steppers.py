@@ -98,8 +98,8 @@ G4_A2X, G4_A3X = 1.0, 3.0 / 5.0
 
 #: Scratch of the steppers (`new_work`): ``K`` stage rows (6, n); ``ytmp``, ``fx`` (n);
 #: ``xe``, ``u``, ``z`` the solved evaluation at the step end; ``ws`` the right-hand side's
-#: scratch; ``J`` (n, n) and ``Tv`` (n) the Jacobian and df/dt, ``W``, ``piv`` the factored
-#: iteration matrix; ``jac`` (time of J, time of the last call, steps since J).
+#: scratch; ``J`` (n, n) and ``Tv`` (n) the Jacobian and df/dt, ``W`` (n * n, row by row), ``piv`` the
+#: factored iteration matrix; ``jac`` (time of J, time of the last call, steps since J).
 Work = namedtuple("Work", ("K", "ytmp", "fx", "xe", "u", "z", "ws", "J", "Tv", "W", "piv", "jac"))
 
 JAC_T = 0
@@ -116,7 +116,7 @@ def new_work(n):
     jac[JAC_STEPS] = 0.0
     return Work(np.empty((6, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(S.N_INPUT),
                 np.empty(S.N_UNKNOWN), np.empty(C.RHS_WORKSPACE), np.zeros((n, n)), np.zeros(n),
-                np.empty((n, n)), np.empty(n), jac)
+                np.empty(n * n), np.empty(n), jac)
 
 
 @inline
@@ -326,9 +326,9 @@ def factor_iteration_matrix(wk, gh, n):
     W, J = wk.W, wk.J
     for i in range(n):
         for jj in range(n):
-            W[i, jj] = -gh * J[i, jj]
-        W[i, i] += 1.0
-    return lu_factor(W, wk.piv, n)
+            W[i * n + jj] = -gh * J[i, jj]
+        W[i * n + i] += 1.0
+    return lu_factor(W, 0, wk.piv, 0, n)
 
 
 @inline
@@ -344,7 +344,7 @@ def step_ros23(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, ato
         return R.FAIL_SINGULAR, 0.0
     for i in range(n):
         k1[i] = f0[i] + h * RD * Tv[i]
-    lu_solve(W, piv, k1, n)
+    lu_solve(W, 0, piv, 0, k1, n)
     for i in range(n):
         yt[i] = x[i] + 0.5 * h * k1[i]
     fail = evaluate(p, c, t + 0.5 * h, t_stop, yt, xe, u, z, F1, ws, info)
@@ -352,7 +352,7 @@ def step_ros23(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, ato
         return fail, 0.0
     for i in range(n):
         k2[i] = F1[i] - k1[i]
-    lu_solve(W, piv, k2, n)
+    lu_solve(W, 0, piv, 0, k2, n)
     for i in range(n):
         k2[i] += k1[i]
         xn[i] = x[i] + h * k2[i]
@@ -371,7 +371,7 @@ def step_ros23(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, ato
         return R.FAIL_NONE, 0.0
     for i in range(n):
         k3[i] = f1[i] - RE32 * (k2[i] - F1[i]) - 2.0 * (k1[i] - f0[i]) + h * RD * Tv[i]
-    lu_solve(W, piv, k3, n)
+    lu_solve(W, 0, piv, 0, k3, n)
     for i in range(n):
         yt[i] = h / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i])
     return R.FAIL_NONE, error_norm(yt, x, xn, rtol, atol)
@@ -392,7 +392,7 @@ def step_ros4(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol
     # (1/(gamma h) - J) g = r  <=>  W g = gamma h r
     for i in range(n):
         g1[i] = gh * (f0[i] + h * G4_C1X * Tv[i])
-    lu_solve(W, piv, g1, n)
+    lu_solve(W, 0, piv, 0, g1, n)
     for i in range(n):
         yt[i] = x[i] + G4_A21 * g1[i]
     fail = evaluate(p, c, t + G4_A2X * h, t_stop, yt, xe, u, z, fs, ws, info)
@@ -400,7 +400,7 @@ def step_ros4(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol
         return fail, 0.0
     for i in range(n):
         g2[i] = gh * (fs[i] + h * G4_C2X * Tv[i] + G4_C21 * g1[i] / h)
-    lu_solve(W, piv, g2, n)
+    lu_solve(W, 0, piv, 0, g2, n)
     for i in range(n):
         yt[i] = x[i] + G4_A31 * g1[i] + G4_A32 * g2[i]
     fail = evaluate(p, c, t + G4_A3X * h, t_stop, yt, xe, u, z, fs, ws, info)
@@ -408,10 +408,10 @@ def step_ros4(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol
         return fail, 0.0
     for i in range(n):
         g3[i] = gh * (fs[i] + h * G4_C3X * Tv[i] + (G4_C31 * g1[i] + G4_C32 * g2[i]) / h)
-    lu_solve(W, piv, g3, n)
+    lu_solve(W, 0, piv, 0, g3, n)
     for i in range(n):
         g4[i] = gh * (fs[i] + h * G4_C4X * Tv[i] + (G4_C41 * g1[i] + G4_C42 * g2[i] + G4_C43 * g3[i]) / h)
-    lu_solve(W, piv, g4, n)
+    lu_solve(W, 0, piv, 0, g4, n)
     for i in range(n):
         xn[i] = x[i] + G4_B1 * g1[i] + G4_B2 * g2[i] + G4_B3 * g3[i] + G4_B4 * g4[i]
     fail = evaluate(p, c, tn, t_stop, xn, xe, u, z, f1, ws, info)
