@@ -50,7 +50,8 @@ def _plain_core(tmp_path: Path, name: str, files: dict[str, str]):
     os.environ["ATVSIM_DISABLE_JIT"] = "1"
     sys.path.insert(0, str(tmp_path))
     try:
-        return {m: importlib.import_module(f"{name}.{m}") for m in ("params", "state", "dynamics")}
+        mods = ("params", "state", "dynamics") + (("linalg",) if "linalg.py" in files else ())
+        return {m: importlib.import_module(f"{name}.{m}") for m in mods}
     finally:
         sys.path.remove(str(tmp_path))
         if old is None:
@@ -132,29 +133,54 @@ def _contact(p, x, u, mode=S.MODE_MOMENT, nmax=8):
 @pytest.mark.parametrize("formulation", ["consistent", "paper"])
 def test_level_ground_is_bit_for_bit_the_level_only_model(tmp_path, formulation):
     """Uncompiled copies of the core before slopes (git) and now, at random states, both modes,
-    both terrains: every derivative, unknown, load margin and contact load is exactly equal."""
+    both terrains, on level ground: the ground-force basis, the residual of the six equations (at
+    any unknowns), the load margin and the contact loads are exactly equal; the solved unknowns are
+    exactly what the current linear solve (the closed-form matrix, which has no slope terms, and its
+    LU) gives for the level-only residual, and agree with the level-only solve to rounding (the
+    solver changed after that commit: matrix in closed form, LU with reciprocal pivots)."""
     old = _plain_core(tmp_path, "core_level_only", _git_core(LEVEL_ONLY_COMMIT))
     new_files = {f.name: f.read_text() for f in (ROOT / "src/atvsim/core").glob("*.py")}
     new = _plain_core(tmp_path, "core_now", new_files)
-    Pn, Sn, Dn = new["params"], new["state"], new["dynamics"]
+    Pn, Sn, Dn, Ln = new["params"], new["state"], new["dynamics"], new["linalg"]
     Po, So, Do = old["params"], old["state"], old["dynamics"]
     rng = np.random.default_rng(7)
+    n = Sn.N_UNKNOWN
     for terrain in (FirmGround(mu=0.7, f_r=0.08), SoftGround()):
         pn = model_array(VEH, terrain, formulation=formulation, slope=Slope())
         assert pn[P.SLOPE_ANGLE] == 0.0 and pn[P.SLOPE_HEADING] == 0.0
         po = _repack(pn, Pn, Po)
         for _ in range(25):
             x, u = _random_state(rng, So)
+            bo, bn = np.zeros(18), np.zeros(18)
+            Do.fill_basis(po, x, bo)
+            Dn.fill_basis(pn, x, bn)
+            assert np.array_equal(bo, bn)
             for mode in (So.MODE_MOMENT, So.MODE_PRESCRIBED):
-                dxo, zo = np.zeros(So.N_STATE), np.zeros(So.N_UNKNOWN)
-                dxn, zn = np.zeros(Sn.N_STATE), np.zeros(Sn.N_UNKNOWN)
+                zr = rng.normal(0.0, 50.0, n)
+                ro, rn = np.zeros(n), np.zeros(n)
+                Do.residual(po, x, u, zr, mode, bo, ro)
+                Dn.residual(pn, x, u, zr, mode, bn, rn)
+                assert np.array_equal(ro, rn)
+                dxo, zo = np.zeros(So.N_STATE), np.zeros(n)
+                dxn, zn = np.zeros(Sn.N_STATE), np.zeros(n)
                 assert Do.rhs(po, x, u, mode, dxo, zo) and Dn.rhs(pn, x, u, mode, dxn, zn)
-                assert np.array_equal(dxo, dxn) and np.array_equal(zo, zn)
-                assert Do.min_load_margin(po, x, zo, mode, u) == Dn.min_load_margin(pn, x, zn, mode, u)
-                dda = np.array([u[So.DDALPHA] if mode == So.MODE_PRESCRIBED else zo[So.DDALPHA_OR_M]])
+                # the current solve of the level-only residual: exactly the current result
+                r0 = np.zeros(n)
+                Do.residual(po, x, u, np.zeros(n), mode, bo, r0)
+                a, piv = np.zeros(n * n), np.zeros(n)
+                Dn.system_matrix(pn, x, mode, bn, math.cos(x[Sn.ALPHA]), math.sin(x[Sn.ALPHA]), a, 0)
+                z_ref = -r0
+                assert Ln.lu_factor(a, 0, piv, 0, n)
+                Ln.lu_solve(a, 0, piv, 0, z_ref, n)
+                dx_ref = np.zeros(So.N_STATE)
+                Do.state_derivative(po, x, u, mode, z_ref, dx_ref)
+                assert np.array_equal(zn, z_ref) and np.array_equal(dxn[:-1], dx_ref[:-1])
+                assert zn == pytest.approx(zo, rel=1e-10, abs=1e-9) and dxn == pytest.approx(dxo, rel=1e-10, abs=1e-10)
+                assert Do.min_load_margin(po, x, zn, mode, u) == Dn.min_load_margin(pn, x, zn, mode, u)
+                dda = np.array([u[So.DDALPHA] if mode == So.MODE_PRESCRIBED else zn[So.DDALPHA_OR_M]])
                 fo, lo = np.zeros((1, 2, 2, 3)), np.zeros((1, 2, 2, 5))
                 fn, ln = np.zeros((1, 2, 2, 3)), np.zeros((1, 2, 2, 5))
-                Do.contact_series(po, x[None], zo[None], dda, fo, lo)
+                Do.contact_series(po, x[None], zn[None], dda, fo, lo)
                 Dn.contact_series(pn, x[None], zn[None], dda, fn, ln)
                 assert np.array_equal(fo, fn) and np.array_equal(lo, ln)
 

@@ -40,6 +40,13 @@ if DISABLED:  # pragma: no cover - exercised by setting the variable
     def inline(func: F) -> F:
         return func
 
+    def borrow(arr: Any) -> Any:
+        """``arr`` itself (compiled: a view that holds no reference)."""
+        return arr
+
+    def keep_alive(objs: Any) -> None:
+        """Nothing (compiled: keeps ``objs`` alive up to this point)."""
+
     prange = range
 
 else:
@@ -89,5 +96,36 @@ else:
     def sin(x: Any) -> Any:
         """sin of a float or of a complex number."""
         return _np.sin(x)
+
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def borrow(typingctx: Any, arr: Any) -> Any:
+        """A view of the array ``arr`` that holds no reference to its memory (a NULL meminfo).
+
+        numba counts references on every array passed to a compiled function
+        that is not inlined (an atomic increment and decrement per array and
+        call); on a view without meminfo these do nothing. The compiled
+        drivers borrow their arguments and scratch arrays once, so the
+        integrator's inner calls pay no reference counting. The caller must
+        keep the owner alive while the view is used (`keep_alive`): the view
+        neither frees nor protects the memory.
+        """
+        if not isinstance(arr, types.Array):
+            return None
+
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            view = context.make_array(arr)(context, builder, value=args[0])
+            view.meminfo = cgutils.get_null_value(view.meminfo.type)
+            return view._getvalue()
+
+        return arr(arr), codegen
+
+    @register_jitable
+    def keep_alive(objs: Any) -> None:
+        """A use of ``objs`` (a tuple of arrays): numba releases a variable after its last use, so
+        owners of `borrow`ed views are passed here at the end of the function that borrows them."""
+        return None
 
     prange = numba.prange

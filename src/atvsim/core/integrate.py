@@ -60,14 +60,14 @@ import numpy as np
 
 from . import controls as C
 from . import state as S
-from ._jit import inline, jit, jit_parallel, prange
+from ._jit import borrow, inline, jit, jit_parallel, keep_alive, prange
 from .events import before_start, event_direction, event_values, point_events, step_events
 from .runinfo import (FAIL_MAX_STEPS, FAIL_NONE, FAIL_NONFINITE, FAIL_SINGULAR, FAIL_STEP_SIZE, INFO_ENERGY,
                       INFO_EVENT, INFO_FAIL, INFO_FAIL_INDEX, INFO_H, INFO_MAX_ABS_M, INFO_MIN_MARGIN,
                       INFO_N_EVENTS, INFO_N_OUT, INFO_NFEV, INFO_NREJECT, INFO_NSTEPS, INFO_SIZE, INFO_STATUS,
                       INFO_T, STATUS_COMPLETED, STATUS_EVENT, STATUS_FAILED)
-from .steppers import (DENSE_ROWS, ORDER_DOPRI5, ORDER_RK4, ORDER_ROS4, ORDER_ROS23, dense_eval, evaluate,
-                       new_work, stage_time, step_dopri5, step_rk4, step_ros4, step_ros23)
+from .steppers import (DENSE_ROWS, ORDER_DOPRI5, ORDER_RK4, ORDER_ROS4, ORDER_ROS23, borrow_work, dense_eval,
+                       evaluate, new_work, stage_time, step_dopri5, step_rk4, step_ros4, step_ros23)
 from .summary import (ACC_ENERGY, ACC_MAX_ABS_M, ACC_MIN_MARGIN, ACC_SIZE, summary_advance, summary_restart,
                       summary_start)
 
@@ -179,29 +179,32 @@ def _driver(step, order, adaptive_method, name):
     def driver(p, c, x0, t0, t_end, t_out, breaks, rtol, atol, h_init, max_step, max_steps, fixed_step, y_out,
                x_final, ev_out, info):
         n = x0.shape[0]
+        # every array the loop passes on is borrowed (no reference counting in the inner calls);
+        # the owners are kept alive to the end (keep_alive below)
+        p, c, x0, t_out, breaks, y_out = borrow(p), borrow(c), borrow(x0), borrow(t_out), borrow(breaks), borrow(y_out)
+        x_final, ev_out, info = borrow(x_final), borrow(ev_out), borrow(info)
         for i in range(INFO_SIZE):
             info[i] = 0.0
         info[INFO_EVENT] = -1.0
-        wk = new_work(n)
-        x = x0.copy()
-        xn = np.empty(n)
-        f0 = np.empty(n)
-        f1 = np.empty(n)
-        dense = np.zeros((DENSE_ROWS, n))
-        xe = np.empty(n)  # the solved evaluation at the current point
-        u = np.empty(S.N_INPUT)
-        z = np.empty(S.N_UNKNOWN)
-        ye = np.empty(n)  # scratch of the event locator
-        fe = np.empty(n)
-        xe_e = np.empty(n)
-        u_e = np.empty(S.N_INPUT)
-        z_e = np.empty(S.N_UNKNOWN)
-        ws = np.empty(C.RHS_WORKSPACE)
-        g = np.zeros(C.N_EVENTS)  # event values at the current point
-        gn = np.zeros(C.N_EVENTS)
-        ev_order = np.zeros(C.N_EVENTS)
-        ev_times = np.zeros(C.N_EVENTS)
-        acc = np.zeros(ACC_SIZE)
+        wk_o = new_work(n)
+        wk = borrow_work(wk_o)
+        vec_o = np.empty((8, n))  # x, xn, f0, f1, xe, and the event locator's ye, fe, xe_e
+        x, xn, f0, f1 = borrow(vec_o[0]), borrow(vec_o[1]), borrow(vec_o[2]), borrow(vec_o[3])
+        xe = borrow(vec_o[4])  # the solved evaluation at the current point
+        ye, fe, xe_e = borrow(vec_o[5]), borrow(vec_o[6]), borrow(vec_o[7])
+        copy_into(x, x0)
+        dense_o = np.zeros((DENSE_ROWS, n))
+        dense = borrow(dense_o)
+        ni, nz = S.N_INPUT, S.N_UNKNOWN
+        small_o = np.zeros(2 * (ni + nz))  # u, z and the locator's u_e, z_e
+        u, z = borrow(small_o[0:ni]), borrow(small_o[ni : ni + nz])
+        u_e, z_e = borrow(small_o[ni + nz : 2 * ni + nz]), borrow(small_o[2 * ni + nz : 2 * (ni + nz)])
+        ws_o = np.empty(C.RHS_WORKSPACE)
+        ws = borrow(ws_o)
+        ev_o = np.zeros((4, C.N_EVENTS))  # event values at the current point, at the step end; locator scratch
+        g, gn, ev_order, ev_times = borrow(ev_o[0]), borrow(ev_o[1]), borrow(ev_o[2]), borrow(ev_o[3])
+        acc_o = np.zeros(ACC_SIZE)
+        acc = borrow(acc_o)
         stops = segment_ends(breaks, t0, t_end)
         nb = stops.shape[0] - 1
         n_out = t_out.shape[0]
@@ -318,6 +321,7 @@ def _driver(step, order, adaptive_method, name):
         info[INFO_MIN_MARGIN] = acc[ACC_MIN_MARGIN]
         info[INFO_ENERGY] = acc[ACC_ENERGY]
         copy_into(x_final, x)
+        keep_alive((wk_o, vec_o, dense_o, small_o, ws_o, ev_o, acc_o))
 
     driver.__name__ = driver.__qualname__ = name
     driver.__doc__ = f"""`integrate` with the stepper `{step.__name__}` (one compiled entry point per method)."""

@@ -18,7 +18,7 @@ import numpy as np
 from . import controls as C
 from . import params as P
 from . import state as S
-from ._jit import jit
+from ._jit import borrow, jit, keep_alive
 from .dynamics import load_margin_of, load_moments_at
 from .kinematics import rear_velocity
 
@@ -66,11 +66,9 @@ def output_table(p, c, T, Y, use_basis, BASIS, XE, U, Z, O, OK):
         Output: False where the linear system was singular.
     """
     n = Y.shape[1]
-    xe = np.empty(n)
-    u = np.empty(S.N_INPUT)
-    z = np.empty(S.N_UNKNOWN)
-    dx = np.empty(n)
-    ws = np.empty(C.RHS_WORKSPACE)
+    own = (np.empty(n), np.empty(S.N_INPUT), np.empty(S.N_UNKNOWN), np.empty(n), np.empty(C.RHS_WORKSPACE))
+    xe, u, z, dx, ws = borrow(own[0]), borrow(own[1]), borrow(own[2]), borrow(own[3]), borrow(own[4])
+    p, c, Y, BASIS, O = borrow(p), borrow(c), borrow(Y), borrow(BASIS), borrow(O)  # no reference counting inside
     mode = C.mode_of(c)
     L1H, L2H, hb = p[P.L1H], p[P.L2H], 0.5 * p[P.B]
     for i in range(T.shape[0]):
@@ -118,6 +116,7 @@ def output_table(p, c, T, Y, use_basis, BASIS, XE, U, Z, O, OK):
         row[27] = load_margin_of(p, xe, z, mode, u)
         C.drive_outputs(p, c, T[i], xe, u, z, row, N_OUTPUT)
         C.steer_outputs(p, c, T[i], xe, u, z, row, N_OUTPUT + int(c[C.DRIVE_N_OUTPUTS]))
+    keep_alive(own)
 
 
 @jit
