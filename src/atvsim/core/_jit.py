@@ -74,6 +74,19 @@ else:
 
     numba.config.CACHE_DIR = _cache_dir()
 
+    import llvmlite.binding as _llvm
+
+    #: LLVM's inlining threshold for the core (LLVM's default at -O3 is 250). The core is written as
+    #: many small functions that pass flat arrays; numba compiles each as a separate LLVM function,
+    #: and at the default threshold most calls stay calls (with every array passed as seven words).
+    #: At this threshold LLVM inlines them: the compiled integrators run about a fifth faster.
+    #: (An LLVM command-line option is process-wide and may be given once: the flag on the
+    #: llvmlite module keeps a re-import from giving it twice.)
+    INLINE_THRESHOLD = 3000
+    if not getattr(_llvm, "_atvsim_inline_threshold", None):
+        _llvm.set_option("atvsim", f"-inline-threshold={INLINE_THRESHOLD}")
+        _llvm._atvsim_inline_threshold = INLINE_THRESHOLD  # type: ignore[attr-defined]
+
     def jit(func: F) -> F:
         """Compile ``func`` in nopython mode with an on-disk cache; ``.py_func`` is the original."""
         return numba.njit(cache=True, fastmath=False)(func)  # type: ignore[no-any-return]

@@ -537,6 +537,12 @@ def solve_from_basis(p, x, u, mode, basis, z):
     return solve_unknowns_from_basis(p, x, u, mode, basis, z)
 
 
+@jit
+def solve_from_basis_frozen(p, x, u, mode, basis, z, ws):
+    """`solve_unknowns_frozen` for Python callers (tests): ``ws`` holds a solve of `solve_unknowns_ws`."""
+    return solve_unknowns_frozen(p, x, u, mode, basis, z, ws, 0)
+
+
 @inline
 def state_derivative(p, x, u, mode, z, dx):
     """dx/dt from the state and the solved unknowns ``z``."""

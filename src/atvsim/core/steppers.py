@@ -51,6 +51,7 @@ import numpy as np
 
 from . import controls as C
 from . import dynamics as D
+from . import params as P
 from . import runinfo as R
 from . import state as S
 from ._jit import borrow, inline, jit
@@ -290,9 +291,11 @@ def step_dopri5(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, at
 def jacobian(p, c, t, t_stop, x, f0, wk, info):
     """Finite-difference Jacobian ``wk.J`` and df/dt ``wk.Tv`` at ``(t, x)``; returns a FAIL_* code.
 
-    Model structure used: x1, y1 do not enter f; theta1 enters only the world
-    velocity (those columns are exact); with alpha prescribed its state and rate
-    do not enter f; without a speed hold neither does the speed-error integral.
+    Model structure used: x1, y1 do not enter f; on level ground theta1 enters
+    only the world velocity (those columns are exact; on a slope it also turns
+    the weight in the body frame and is differenced like the others); with
+    alpha prescribed its state and rate do not enter f; without a speed hold
+    neither does the speed-error integral.
 
     The difference quotients reuse the factored 6x6 matrix of the dynamics at
     ``(t, x)`` (`atvsim.core.dynamics.solve_unknowns_frozen`: one residual
@@ -314,10 +317,8 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
     for i in range(n):
         for jj in range(n):
             J[i, jj] = 0.0
-    th = x[S.THETA1]
-    J[S.X1, S.THETA1] = -x[S.V1X] * math.sin(th) - x[S.V1Y] * math.cos(th)
-    J[S.Y1, S.THETA1] = x[S.V1X] * math.cos(th) - x[S.V1Y] * math.sin(th)
-    for jj in range(3, n):
+    first = S.THETA1 if p[P.SLOPE_ANGLE] != 0.0 else S.THETA1 + 1
+    for jj in range(first, n):
         if mode == S.MODE_PRESCRIBED and (jj == S.ALPHA or jj == S.DALPHA):
             continue
         if jj == S.SPEED_ERROR_INTEGRAL and int(c[C.DRIVE_KIND]) != C.DRIVE_SPEED_HOLD:
@@ -331,6 +332,9 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
             return fail
         for i in range(n):
             J[i, jj] = (fx[i] - f0[i]) / dlt
+    th = x[S.THETA1]
+    J[S.X1, S.THETA1] = -x[S.V1X] * math.sin(th) - x[S.V1Y] * math.cos(th)
+    J[S.Y1, S.THETA1] = x[S.V1X] * math.cos(th) - x[S.V1Y] * math.sin(th)
     dt_ = 1e-7 * max(1.0, abs(t))
     if t + dt_ >= t_stop:
         dt_ = 0.5 * (t_stop - t)
@@ -338,6 +342,15 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
     for i in range(n):
         Tv[i] = (fx[i] - f0[i]) / dt_
     return fail
+
+
+@jit
+def jacobian_at(p, c, t, t_stop, x, f0):
+    """`jacobian` at ``(t, x)`` with ``f0 = f(t, x)`` for Python callers (tests); returns J (n, n)."""
+    wk = new_work(x.shape[0])
+    info = np.zeros(R.INFO_SIZE)
+    jacobian(p, c, t, t_stop, x, f0, wk, info)
+    return wk.J.copy()
 
 
 @inline

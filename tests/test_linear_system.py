@@ -1,0 +1,154 @@
+"""The dynamics' 6x6 linear system and the integrators' Jacobian.
+
+Checks against: the matrix from seven residual evaluations (the assembly the
+closed form replaced), at random states in both formulations, both steering
+modes, on level ground and on slopes, both grounds; the exact solution of the
+perturbed system for the one-Newton-step solve of the Jacobian's difference
+quotients (second order in the distance); and the complex-step Jacobian of
+`atvsim.analysis.linearize` (exact to rounding) for the integrators' Jacobian,
+level and on a slope.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from atvsim import FirmGround, Model, SoftGround, SteerMoment, ThrustDrive, preset
+from atvsim.analysis.linearize import linearize_core
+from atvsim.core import controls as C
+from atvsim.core import dynamics as cd
+from atvsim.core import state as S
+from atvsim.core import steppers as st
+from atvsim.model.slope import Slope
+from atvsim.sim.assembly import model_array
+
+VEH = preset("paper-fig5")
+PAPER_VARIANTS = (None, {"centrifugal": True, "icr_moments": False, "centrifugal_loads": False},
+                  {"centrifugal": False, "icr_moments": True, "centrifugal_loads": False},
+                  {"centrifugal": False, "icr_moments": False, "centrifugal_loads": True})
+
+
+def _random_state(rng):
+    x = np.zeros(S.N_STATE)
+    x[S.THETA1] = rng.uniform(-3, 3)
+    x[S.ALPHA] = rng.uniform(-0.8, 0.8)
+    x[S.V1X] = rng.uniform(-0.5, 3)
+    x[S.V1Y] = rng.uniform(-0.3, 0.3)
+    x[S.W1] = rng.uniform(-1, 1)
+    x[S.DALPHA] = rng.uniform(-0.5, 0.5)
+    u = rng.normal(0, 80, S.N_INPUT)
+    return x, u
+
+
+def _models():
+    for terrain in (FirmGround(), SoftGround()):
+        for slope in (None, Slope(angle=0.3, fall_heading=1.0)):
+            yield model_array(VEH, terrain, slope=slope)
+            for opts in PAPER_VARIANTS:
+                yield model_array(VEH, terrain, slope=slope, formulation="paper", paper_options=opts)
+
+
+def test_closed_form_matrix_equals_seven_residual_evaluations():
+    """Every entry of `system_matrix` equals residual(e_k) - residual(0) to the rounding of that
+    difference (a few ulps of the residual's size)."""
+    rng = np.random.default_rng(2)
+    n = S.N_UNKNOWN
+    worst = 0.0
+    for p in _models():
+        for _ in range(20):
+            x, u = _random_state(rng)
+            for mode in (S.MODE_MOMENT, S.MODE_PRESCRIBED):
+                a, b = np.zeros((n, n)), np.zeros((n, n))
+                cd.system_matrices(p, x, u, mode, a, b)
+                assert np.all(np.isfinite(a)) and np.abs(b).max() > 1.0
+                worst = max(worst, float(np.abs(a - b).max() / np.abs(b).max()))
+    assert worst < 1e-12
+
+
+def test_solve_equals_the_seven_evaluation_solve():
+    rng = np.random.default_rng(5)
+    n = S.N_UNKNOWN
+    for p in _models():
+        for _ in range(10):
+            x, u = _random_state(rng)
+            for mode in (S.MODE_MOMENT, S.MODE_PRESCRIBED):
+                z, zr = np.zeros(n), np.zeros(n)
+                assert cd.solve_unknowns(p, x, u, mode, z) and cd.solve_unknowns_reference(p, x, u, mode, zr)
+                assert z == pytest.approx(zr, rel=1e-9, abs=1e-9)
+
+
+def test_one_newton_step_solve_error_is_the_second_order_term():
+    """`solve_unknowns_frozen` with the factored matrix A0 of a nearby solve z0: for the affine
+    residual its error is exactly A0^-1 (A0 - A)(z0 - z), second order in the distance (the
+    Jacobian's difference quotients rely on it); A0, A and z from numpy at both points."""
+    rng = np.random.default_rng(9)
+    n = S.N_UNKNOWN
+    checked = 0
+    for p in (model_array(VEH, FirmGround(), slope=Slope(angle=0.2, fall_heading=0.5)),
+              model_array(VEH, SoftGround()), model_array(VEH, FirmGround(), formulation="paper")):
+        for _ in range(10):
+            x, u = _random_state(rng)
+            x[S.V1Y], x[S.W1] = rng.uniform(-0.01, 0.01), rng.uniform(-0.03, 0.03)  # wheels in the linear zone
+            for mode in (S.MODE_MOMENT, S.MODE_PRESCRIBED):
+                ws, basis, z0 = np.zeros(cd.WORKSPACE_SIZE), np.zeros(18), np.zeros(n)
+                cd.fill_basis(p, x, basis)
+                assert cd.solve_unknowns_ws(p, x, u, mode, basis, z0, ws)
+                A0, xd = np.zeros((n, n)), x.copy()
+                cd.system_matrices(p, x, u, mode, A0, np.zeros((n, n)))
+                xd[S.V1Y] += 2e-3
+                xd[S.W1] -= 4e-3
+                bd, z_exact, z_newton, A = np.zeros(18), np.zeros(n), np.zeros(n), np.zeros((n, n))
+                cd.fill_basis(p, xd, bd)
+                cd.system_matrices(p, xd, u, mode, A, np.zeros((n, n)))
+                assert cd.solve_from_basis(p, xd, u, mode, bd, z_exact)
+                assert cd.solve_from_basis_frozen(p, xd, u, mode, bd, z_newton, ws)
+                predicted = np.linalg.solve(A0, (A0 - A) @ (z0 - z_exact))
+                assert z_newton - z_exact == pytest.approx(predicted, rel=1e-6, abs=1e-11)
+                if np.abs(predicted).max() > 1e-6:
+                    checked += 1
+    assert checked > 20  # the perturbation moved the matrix in most cases
+
+
+@pytest.mark.parametrize("slope", [None, Slope(angle=0.25, fall_heading=2.0)])
+@pytest.mark.parametrize("terrain", [FirmGround(), SoftGround()])
+def test_integrator_jacobian(slope, terrain):
+    """The Rosenbrock steppers' Jacobian (difference quotients with one-Newton-step solves) equals
+    the difference quotients with full solves (same steps) to their rounding noise (2e-5 of each
+    row's scale), and the
+    exact complex-step Jacobian of the core right-hand side to the quotients' truncation error,
+    at states with wheels in the linear zone of the friction law (moment mode, constant thrusts:
+    inputs independent of the state). On a slope the heading column is differenced too."""
+    model = Model(VEH, terrain, ThrustDrive(front_left=40.0, front_right=45.0, rear_left=40.0, rear_right=45.0),
+                  SteerMoment(moment=30.0), events=(), slope=slope)
+    p, c = model.params, model.controls
+    rng = np.random.default_rng(4)
+    n = S.N_STATE
+    t = 1.0
+
+    def f(t_, x_):
+        xe, u, z, dx = np.zeros(n), np.zeros(S.N_INPUT), np.zeros(S.N_UNKNOWN), np.zeros(n)
+        assert C.eval_rhs(p, c, t_, x_, xe, u, z, dx)
+        return dx, u
+
+    for _ in range(5):
+        x, _ = _random_state(rng)
+        x[S.V1Y], x[S.W1] = rng.uniform(-0.02, 0.02), rng.uniform(-0.05, 0.05)
+        f0, u = f(t, x)
+        J = st.jacobian_at(p, c, t, 10.0, x, f0)
+        A, _ = linearize_core(p, x, u, S.MODE_MOMENT)
+        J_full = np.zeros((n, n))
+        first = S.THETA1 if slope is not None else S.THETA1 + 1
+        for j in range(first, S.SPEED_ERROR_INTEGRAL):
+            xd = x.copy()
+            d = 1e-7 * max(1.0, abs(x[j]))
+            xd[j] += d
+            J_full[:, j] = (f(t, xd)[0] - f0) / d
+        J_full[:, : first] = J[:, : first]  # the exact kinematic columns
+        scale = np.abs(A).max(axis=1, keepdims=True) + 1.0
+        assert np.all(np.abs(J - J_full) <= 2e-5 * scale)
+        assert np.all(np.abs(J - A) <= 1e-4 * scale)
+        if slope is not None:  # the heading turns the weight in the body frame
+            assert np.abs(A[S.V1X : S.W1 + 1, S.THETA1]).max() > 1e-3
