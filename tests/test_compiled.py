@@ -2,6 +2,9 @@
 scenario, convergence orders, dense output, events and failures."""
 
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -330,3 +333,26 @@ print(sum(len(f.stats.cache_misses) for f in fns), sum(len(f.stats.cache_hits) f
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == ["0", "5"], r.stdout + r.stderr  # no miss, five entry points loaded
     assert "Cannot cache" not in r.stderr, r.stderr
+
+
+def test_compile_notice_once_on_a_cache_miss_and_silent_on_a_hit(tmp_path):
+    """The one-line compile notice on stderr: written when a core function is compiled (an empty
+    numba cache), once per process however many functions compile, and not when it is loaded from
+    the cache. (A small core function, compiled for two signatures, so the child's compile takes a
+    second or two.)"""
+    from atvsim.core._jit import COMPILE_NOTICE
+
+    code = ("import numpy as np\nfrom atvsim.core import outputs as co\n"
+            "row = np.zeros(7)\nco._unit_outputs(row, 0, 1.0, 0.1, 0.2, 0.0, 0.0, 3.0, 4.0, 0.5)\n"
+            "co._unit_outputs(np.zeros(9), 1, 1, 0.1, 0.2, 0.0, 0.0, 3.0, 4.0, 0.5)\nprint(row[0], row[1])\n")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    env.pop("ATVSIM_DISABLE_JIT", None)
+    head = COMPILE_NOTICE.split("{")[0]
+    cold = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+    assert cold.returncode == 0, cold.stderr
+    assert cold.stdout.split() == ["3.0", "4.0"]
+    notices = [ln for ln in cold.stderr.splitlines() if ln.startswith(head)]
+    assert len(notices) == 1 and str(tmp_path) in notices[0], cold.stderr
+    warm = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+    assert warm.returncode == 0 and warm.stdout == cold.stdout
+    assert head not in warm.stderr, warm.stderr

@@ -3,7 +3,8 @@
 Set ``ATVSIM_DISABLE_JIT=1`` to run everything uncompiled (debugging, coverage).
 Compiled functions are cached on disk (``cache=True``) under
 ``$NUMBA_CACHE_DIR`` or ``~/.cache/atvsim``, in a folder named after a hash of
-the core's sources.
+the core's sources. The first compilation in a process writes one line to
+stderr (`COMPILE_NOTICE`); a run from a filled cache is silent.
 ``inline`` marks helpers that are plain Python functions when called from
 Python (broadcasting over numpy arrays) and compiled inline when called from
 compiled code (numba's ``register_jitable``).
@@ -86,6 +87,37 @@ else:
     if not getattr(_llvm, "_atvsim_inline_threshold", None):
         _llvm.set_option("atvsim", f"-inline-threshold={INLINE_THRESHOLD}")
         _llvm._atvsim_inline_threshold = INLINE_THRESHOLD  # type: ignore[attr-defined]
+
+    import sys
+
+    from numba.core import event as _event
+
+    #: The line written to stderr when the core starts compiling (an empty or stale cache).
+    COMPILE_NOTICE = "atvsim: compiling (first run only): the numerical core is compiled once and cached in {}"
+
+    class _CompileNotice(_event.Listener):  # type: ignore[misc]
+        """Writes `COMPILE_NOTICE` once per process, at the first compilation of a core function.
+
+        numba raises the "numba:compile" event only on a cache miss (a cached
+        function is loaded without it), so a warm cache stays silent.
+        """
+
+        shown = False
+
+        def on_start(self, event: Any) -> None:
+            if _CompileNotice.shown:
+                return
+            func = getattr(event.data.get("dispatcher"), "py_func", None)
+            if getattr(func, "__module__", "").startswith(__package__ or "atvsim.core"):
+                _CompileNotice.shown = True
+                print(COMPILE_NOTICE.format(numba.config.CACHE_DIR), file=sys.stderr, flush=True)
+
+        def on_end(self, event: Any) -> None:
+            pass
+
+    if not getattr(_event, "_atvsim_compile_notice", None):  # once per process, as the LLVM option
+        _event.register("numba:compile", _CompileNotice())
+        _event._atvsim_compile_notice = True  # type: ignore[attr-defined]
 
     def jit(func: F) -> F:
         """Compile ``func`` in nopython mode with an on-disk cache; ``.py_func`` is the original."""
