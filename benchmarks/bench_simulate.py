@@ -1,23 +1,33 @@
-"""Speed of one trajectory and of batches, against a plain reference measured in the same run.
+"""Speed of one trajectory, of batches and of the first run, against a plain reference measured in the same run.
 
-Scenario (the issue's): Fig. 7-type ramp of alpha from pi/12 to pi/4 in 10 s, then hold, 50 s,
-PI speed hold at 1 m/s, firm ground, 5 road wheels per side, consistent formulation.
+Scenario: the Fig. 7 ramp of alpha from pi/12 to pi/4 in 10 s, then held; 50 s; PI speed
+hold at 1 m/s; firm ground (``FirmGround()``, its default friction regularisation unless
+``--eps`` is given); the paper-fig5 vehicle; 1001 output rows; rtol 1e-6, atol 1e-8.
 
-Paths timed (medians of repeated runs; the machine is noisy, so compare ratios):
+Paths timed (medians of repeated runs; the machine is shared and noisy, so the ratios measured
+in the same run are the figures to compare):
 
-- reference: scipy solve_ivp (RK45) with the plain Python/numpy right-hand side: the same
-  code run uncompiled (a child interpreter with ``ATVSIM_DISABLE_JIT=1``);
-- solve_ivp (LSODA, the default of ``atvsim.simulate``) with the compiled right-hand side;
-- compiled single trajectory: the whole loop in compiled code (``atvsim.compiled.run``), methods
-  ros23 and dopri5, and ``atvsim.simulate(method=...)`` end to end (with its output table);
-- batch: ``atvsim.batch.simulate_batch`` on all cores, runs per second;
-- cold start: a fresh interpreter importing atvsim and running one compiled trajectory, with an
-  empty numba cache (compile) and with the cache filled.
+- plain reference: ``benchmarks/plain_reference.py``, the same model written independently with
+  numpy and integrated by ``scipy.integrate.solve_ivp`` (RK45 where the friction band is wide
+  enough for an explicit method; LSODA and BDF always). The fastest is the reference of the
+  ratios (the target also asks ``atvsim.simulate()`` to be at least as accurate as it);
+- ``atvsim.simulate(model, 50.0, dt=0.05)`` end to end with its default method (and with
+  ``method="LSODA"``, the previous default), output table included;
+- the compiled kernel alone (``atvsim.sim.compiled.run``: the time loop, no output table);
+- batches (``simulate_batch``, summaries only) on 1 and 2 threads, runs per second;
+- memory: peak RSS of a child process running a batch of ``--memory-runs`` runs (summaries);
+- cold start: a fresh interpreter importing atvsim and running one ``simulate()`` with
+  ``NUMBA_CACHE_DIR`` pointed at an empty folder (compiles; the compile notice is checked on
+  stderr), then again with that cache filled.
 
-Every path's accuracy is printed too: the largest position error over the run against a
-tight reference (dopri5, rtol 1e-12), so speed is compared at known accuracy.
+Accuracy: the largest position error of the front CG over the run against a tight solution
+(atvsim ros4 at rtol 1e-11); the plain reference's own tight solution (LSODA, rtol 1e-10) is
+compared with it too (an independent check of the model).
 
-Run:  python benchmarks/bench_simulate.py [--quick]
+The floor: the cost of one right-hand-side evaluation (a compiled loop of evaluations at the
+states of the run) times the evaluations the run needs, next to the kernel's time.
+
+Run:  python benchmarks/bench_simulate.py [--quick] [--eps EPS] [--memory-runs N]
 """
 
 from __future__ import annotations
@@ -25,31 +35,40 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
 
+import numba
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from atvsim import FirmGround, LiftOff, Model, PrescribedSteer, Ramp, SpeedHold, preset, simulate, simulate_batch
+from atvsim.core import controls as C
 from atvsim.core import state as S
+from atvsim.core._jit import COMPILE_NOTICE, jit
 from atvsim.sim import compiled as cp
+from atvsim.sim.options import DEFAULT_METHOD
 
-VEH = preset("paper-fig5")
-TER = FirmGround()
-DRIVE = SpeedHold(speed=1.0)
-STEER = PrescribedSteer(alpha=Ramp(start=math.pi / 12, stop=math.pi / 4, duration=10.0))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plain_reference import PlainModel  # noqa: E402
+
 T_END = 50.0
 T_OUT = np.linspace(0.0, T_END, 1001)
 RTOL, ATOL = 1e-6, 1e-8
+TARGETS = {"e2e_ms": 2.0, "ratio": 1000.0, "kernel_ms": 1.0, "batch_per_s": 2500.0, "cold_s": 5.0, "warm_s": 1.5,
+           "memory_gb": 1.0}
+
+
+def make_model(eps: float, events: tuple = (LiftOff(),)) -> Model:
+    return Model(preset("paper-fig5"), FirmGround(regularisation_speed=eps), SpeedHold(speed=1.0),
+                 PrescribedSteer(alpha=Ramp(start=math.pi / 12, stop=math.pi / 4, duration=10.0)), events=events)
 
 
 def median_time(fn, repeat):
-    ts = []
-    out = None
+    ts, out = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
@@ -57,112 +76,186 @@ def median_time(fn, repeat):
     return statistics.median(ts), out
 
 
-def reference_rhs(model, compiled):
-    """The model's right-hand side (plain Python under ATVSIM_DISABLE_JIT=1, compiled otherwise)."""
-    return model.rhs
+def pos_error(xy, exact):
+    return float(np.max(np.hypot(xy[:, 0] - exact[:, 0], xy[:, 1] - exact[:, 1])))
 
 
-def solve_ivp_run(method, compiled):
-    model = Model(VEH, TER, DRIVE, STEER, events=(LiftOff(),))
-    x0 = model.initial_state()
-    f = reference_rhs(model, compiled)
-    ys = []
-    for ta, tb in ((0.0, 10.0), (10.0, T_END)):  # stop at the ramp's kink, as atvsim.simulate does
-        te = T_OUT[(T_OUT >= ta) & (T_OUT <= tb)]
-        sol = solve_ivp(f, (ta, tb), x0, method=method, t_eval=te, rtol=RTOL, atol=ATOL)
-        x0 = sol.y[:, -1]
-        ys.append(sol.y[:, :-1] if tb < T_END else sol.y)
-    return np.hstack(ys).T, sol.nfev
+@jit
+def _eval_loop(p, c, T, Y, reps):
+    """``reps`` passes of one full right-hand-side evaluation at each (T[i], Y[i])."""
+    n = Y.shape[1]
+    xe, u, z, dx, ws = np.empty(n), np.empty(S.N_INPUT), np.empty(S.N_UNKNOWN), np.empty(n), np.empty(C.RHS_WORKSPACE)
+    acc = 0.0
+    for _ in range(reps):
+        for i in range(T.shape[0]):
+            C.full_rhs(p, c, T[i], Y[i], xe, u, z, dx, ws)
+            acc += dx[S.V1X]
+    return acc
 
 
-def compiled_run(method, rtol=RTOL, atol=ATOL):
-    model = Model(VEH, TER, DRIVE, STEER, events=(LiftOff(),))
-    x0 = model.initial_state()
-    br = np.asarray(model.breakpoints)
-    return lambda: cp.run(model.params, model.controls, x0, T_END, T_OUT, br, method, rtol, atol, 0.0, 1e300, 10**7)
-
-
-def plain_reference(repeat):
-    """Median time, RHS evaluations and states of the uncompiled reference, run in a child interpreter."""
-    with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "y.npy")
-        env = dict(os.environ, ATVSIM_DISABLE_JIT="1")
-        r = subprocess.run([sys.executable, __file__, "--plain-reference", out, "--repeat", str(repeat)],
-                           capture_output=True, text=True, env=env, check=True)
-        t, nfev = r.stdout.split()
-        return float(t), int(nfev), np.load(out)
-
-
-def pos_error(y, exact):
-    return float(np.max(np.hypot(y[:, S.X1] - exact[:, S.X1], y[:, S.Y1] - exact[:, S.Y1])))
-
-
-def cold_start(cache_dir):
+def cold_start(cache_dir, eps):
     code = ("import time; t=time.perf_counter(); import math, atvsim; from atvsim import PrescribedSteer, "
             "SpeedHold, FirmGround, Model; "
-            "atvsim.simulate(Model(atvsim.preset('paper-fig5'), FirmGround(), SpeedHold(speed=1.0), "
-            "PrescribedSteer(alpha=atvsim.Ramp(start=math.pi/12, stop=math.pi/4, duration=10.0))), 50.0, "
-            "method='ros4'); print(time.perf_counter()-t)")
-    env = dict(os.environ)
-    if cache_dir:
-        env["NUMBA_CACHE_DIR"] = cache_dir
+            f"atvsim.simulate(Model(atvsim.preset('paper-fig5'), FirmGround(regularisation_speed={eps!r}), "
+            "SpeedHold(speed=1.0), PrescribedSteer(alpha=atvsim.Ramp(start=math.pi/12, stop=math.pi/4, "
+            "duration=10.0))), 50.0); print(time.perf_counter()-t)")
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
-    return time.perf_counter() - t0, float(r.stdout.strip().splitlines()[-1])
+    return time.perf_counter() - t0, float(r.stdout.strip().splitlines()[-1]), r.stderr
+
+
+def memory_child(runs: int, eps: float) -> None:
+    """Child: one batch of ``runs`` runs (summaries only); prints the peak RSS (bytes) and the time."""
+    m = make_model(eps)
+    rng = np.random.default_rng(1)
+    vary = {"steer.alpha.stop": rng.uniform(0.5, math.pi / 4, runs), "terrain.mu": rng.uniform(0.4, 0.8, runs)}
+    t0 = time.perf_counter()
+    b = simulate_batch(m, T_END, vary=vary, rtol=RTOL, atol=ATOL)
+    t = time.perf_counter() - t0
+    ok = int((b.summary.status != "failed").sum())
+    print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024, t, ok)
+
+
+def verdict(ok: bool) -> str:
+    return "met" if ok else "NOT met"
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer repetitions and runs")
-    ap.add_argument("--plain-reference", metavar="NPY", help=argparse.SUPPRESS)
-    ap.add_argument("--repeat", type=int, default=1, help=argparse.SUPPRESS)
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions, smaller batches")
+    ap.add_argument("--eps", type=float, default=FirmGround().regularisation_speed,
+                    help="friction regularisation speed, m/s (default: FirmGround's)")
+    ap.add_argument("--memory-runs", type=int, default=None, help="runs of the memory batch (default 100000)")
+    ap.add_argument("--memory-child", type=int, help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.plain_reference:  # child: the uncompiled reference (ATVSIM_DISABLE_JIT=1)
-        t, (y, nfev) = median_time(lambda: solve_ivp_run("RK45", compiled=True), args.repeat)
-        np.save(args.plain_reference, y)
-        print(t, nfev)
+    eps = args.eps
+    if args.memory_child:
+        memory_child(args.memory_child, eps)
         return
-    rep_ref, rep_c, n_batch = (1, 5, 500) if args.quick else (3, 21, 4000)
-    print(f"# atvsim benchmark: Fig. 7 ramp, 50 s, firm ground, 5 road wheels, rtol {RTOL:g}, atol {ATOL:g}")
-    print(f"# machine: {os.cpu_count()} cores; numba threads {__import__('numba').config.NUMBA_NUM_THREADS}")
-    exact = compiled_run("dopri5", 1e-12, 1e-14)()["y"]
-    compiled_run("ros23")()  # compile / load
-    compiled_run("ros4")()
-    MODEL = Model(VEH, TER, DRIVE, STEER)
-    simulate_batch(MODEL, 1.0, vary={"steer.alpha.stop": [0.7, 0.8]})
+    rep_ref, rep_e2e, n_batch = (1, 7, 400) if args.quick else (3, 21, 2000)
+    mem_runs = args.memory_runs or (10_000 if args.quick else 100_000)
+    threads = numba.config.NUMBA_NUM_THREADS
+    print(f"# atvsim benchmark: Fig. 7 ramp, 50 s, speed hold 1 m/s, firm ground (regularisation {eps:g} m/s), "
+          f"1001 rows, rtol {RTOL:g}, atol {ATOL:g}")
+    print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {os.cpu_count()} cores, numba threads {threads}; "
+          f"default method {DEFAULT_METHOD!r}")
+
+    model = make_model(eps)
+    exact = simulate(model, T_END, dt=0.05, method="ros4", rtol=1e-11, atol=1e-13)
+    exact_xy = np.column_stack([exact["x1_m"], exact["y1_m"]])
+
+    # plain reference: every feasible scipy method, and its own tight solution
+    plain = []
+    methods = (["RK45"] if eps >= 1e-3 else []) + ["LSODA", "BDF"]
+    for meth in methods:
+        pm = PlainModel(eps)
+        t, Y = median_time(lambda: pm.simulate(T_OUT, RTOL, ATOL, method=meth), rep_ref)
+        plain.append((meth, t, pm.nfev, pos_error(Y[:, :2], exact_xy)))
+    pm = PlainModel(eps)
+    tight = pm.simulate(T_OUT, 1e-10, 1e-12, method="LSODA")
+    plain_vs_atvsim = pos_error(tight[:, :2], exact_xy)
+
+    def e2e(method=None):
+        kw = {} if method is None else {"method": method}
+        return lambda: simulate(model, T_END, dt=0.05, rtol=RTOL, atol=ATOL, **kw)
 
     rows = []
-    t_ref, nfev_ref, y_ref = plain_reference(rep_ref)
-    rows.append(("reference: solve_ivp RK45 + plain Python/numpy RHS", t_ref, nfev_ref, pos_error(y_ref, exact)))
-    t, (y, nfev) = median_time(lambda: solve_ivp_run("RK45", compiled=True), rep_ref)
-    rows.append(("solve_ivp RK45 + compiled RHS", t, nfev, pos_error(y, exact)))
-    t, (y, nfev) = median_time(lambda: solve_ivp_run("LSODA", compiled=True), rep_ref)
-    rows.append(("solve_ivp LSODA + compiled RHS", t, nfev, pos_error(y, exact)))
-    for method, rtol in (("ros4", 1e-4), ("ros4", 1e-5), ("ros4", RTOL), ("ros23", 1e-4), ("ros23", RTOL),
-                         ("dopri5", RTOL)):
-        t, r = median_time(compiled_run(method, rtol, rtol * 1e-2), rep_c)
-        rows.append((f"compiled loop, {method} rtol {rtol:g}", t, int(r["info"][5]), pos_error(r["y"], exact)))
-    t, res = median_time(lambda: simulate(MODEL, T_END, dt=T_END / 1000, method="ros4", rtol=1e-5, atol=1e-7), 3)
-    y_res = np.zeros((res.time.size, S.N_STATE))
-    y_res[:, S.X1], y_res[:, S.Y1] = res["x1_m"], res["y1_m"]
-    rows.append(("atvsim.simulate(method='ros4', rtol 1e-5), output table", t, res.nfev, pos_error(y_res, exact)))
-    print(f"{'path':58s} {'median':>11s} {'speed-up':>9s} {'RHS evals':>10s} {'max pos. error':>15s}")
-    for name, t, nfev, err in rows:
-        print(f"{name:58s} {t * 1e3:9.2f} ms {t_ref / t:8.0f}x {nfev:10d} {err:13.2e} m")
+    for label, fn, rep in ((f"atvsim.simulate() default ({DEFAULT_METHOD})", e2e(), rep_e2e),
+                           ("atvsim.simulate(method='LSODA')", e2e("LSODA"), max(3, rep_ref)),
+                           ("atvsim.simulate(method='ros23')", e2e("ros23"), rep_e2e)):
+        fn()
+        t, res = median_time(fn, rep)
+        rows.append((label, t, res.nfev, pos_error(np.column_stack([res["x1_m"], res["y1_m"]]), exact_xy)))
+    t_e2e, err_e2e = rows[0][1], rows[0][3]
+    x0, br = model.initial_state(), np.asarray(model.breakpoints)
 
+    def kernel():
+        return cp.run(model.params, model.controls, x0, T_END, T_OUT, br, DEFAULT_METHOD, RTOL, ATOL, 0.0, 1e300,
+                      10**7)
+
+    kernel()
+    t_kernel, r = median_time(kernel, rep_e2e)
+    nfev, nsteps, nrej = (int(r["info"][k]) for k in (5, 6, 7))
+    rows.append((f"compiled kernel ({DEFAULT_METHOD}, no output table)", t_kernel, nfev,
+                 pos_error(r["y"][:, :2], exact_xy)))
+    t_table, _ = median_time(lambda: model.output_table(T_OUT, r["y"]), rep_e2e)
+
+    ref = min(plain, key=lambda p: p[1])  # the fastest plain method; the target also asks for atvsim's error <= its
+    print(f"\n{'path':52s} {'median':>10s} {'x ref':>8s} {'RHS evals':>10s} {'max pos. error':>15s}")
+    for meth, t, nf, err in plain:
+        mark = "  <- reference" if (meth, t) == ref[:2] else ""
+        print(f"{'plain numpy + solve_ivp ' + meth:52s} {t * 1e3:7.1f} ms {ref[1] / t:7.1f}x {nf:10d} {err:12.2e} m"
+              f"{mark}")
+    for name, t, nf, err in rows:
+        print(f"{name:52s} {t * 1e3:7.2f} ms {ref[1] / t:7.0f}x {nf:10d} {err:12.2e} m")
+    print(f"(reference = the fastest plain method; plain LSODA at rtol 1e-10 "
+          f"vs atvsim ros4 at 1e-11: {plain_vs_atvsim:.1e} m)")
+    print(f"output table alone (1001 rows, compiled pass): {t_table * 1e3:.2f} ms; simulate() outside kernel and "
+          f"table: {(t_e2e - t_kernel - t_table) * 1e3:.2f} ms")
+
+    # the floor: evaluations x cost of one evaluation (at the run's own states)
+    Y = r["y"]
+    _eval_loop(model.params, model.controls, T_OUT[:2], Y[:2], 1)
+    reps = 20
+    t_loop, _ = median_time(lambda: _eval_loop(model.params, model.controls, T_OUT, Y, reps), 5)
+    per_eval = t_loop / (reps * T_OUT.size)
+    floor_now = nfev * per_eval
+    floor_min = nsteps * 3 * per_eval  # ros4: three new evaluations per accepted step (FSAL), Jacobian free
+    print(f"\nfloor: one RHS evaluation {per_eval * 1e6:.3f} us; the kernel's {nfev} evaluations ({nsteps} steps, "
+          f"{nrej} rejected) cost {floor_now * 1e3:.2f} ms = {floor_now / t_kernel:.0%} of its {t_kernel * 1e3:.2f} ms;")
+    print(f"       {nsteps} steps x 3 evaluations (an analytic Jacobian at no cost) = {floor_min * 1e3:.2f} ms: "
+          f"the kernel is {t_kernel / floor_min:.1f}x that floor")
+
+    # batches
     rng = np.random.default_rng(0)
     vary = {"steer.alpha.stop": rng.uniform(0.5, math.pi / 4, n_batch), "terrain.mu": rng.uniform(0.4, 0.8, n_batch)}
-    for method, rtol in (("ros4", 1e-4), ("ros4", 1e-5), ("ros4", RTOL), ("ros23", 1e-4), ("dopri5", RTOL)):
-        t, b = median_time(lambda: simulate_batch(MODEL, T_END, vary=vary, method=method, rtol=rtol,
-                                                  atol=rtol * 1e-2), 3)
-        ok = int((b.summary.status == "completed").sum())
-        print(f"batch {method} rtol {rtol:g}: {n_batch} runs in {t:.2f} s (median of 3) = {n_batch / t:.0f} "
-              f"trajectories/s ({ok} completed); {t_ref * n_batch / t:.0f}x the reference's rate")
+    simulate_batch(model, 1.0, vary={"steer.alpha.stop": [0.7, 0.8]})
+    rates = {}
+    for k in sorted({1, threads}):
+        t, b = median_time(lambda: simulate_batch(model, T_END, vary=vary, rtol=RTOL, atol=ATOL, threads=k), 3)
+        rates[k] = n_batch / t
+        ok = int((b.summary.status != "failed").sum())
+        t_setup, _ = median_time(lambda: simulate_batch(model, 0.01, vary=vary, rtol=RTOL, atol=ATOL, threads=k), 1)
+        print(f"batch, {DEFAULT_METHOD}, {k} thread(s): {n_batch} runs in {t:.2f} s = {rates[k]:.0f} trajectories/s "
+              f"({ok} not failed); of which set-up and summaries ~{t_setup:.2f} s")
+    if len(rates) > 1:
+        print(f"batch scaling 1 -> {threads} threads: {rates[threads] / rates[1]:.2f}x")
+    nogil = rates[max(rates)]
+
+    # memory
+    mr = subprocess.run([sys.executable, __file__, "--memory-child", str(mem_runs), "--eps", repr(eps)],
+                        capture_output=True, text=True, check=True)
+    rss, t_mem, ok_mem = mr.stdout.split()
+    rss_gb = float(rss) / 1e9
+    print(f"memory: batch of {mem_runs} runs (summaries only) in {float(t_mem):.1f} s ({ok_mem} not failed): "
+          f"peak RSS {rss_gb:.2f} GB")
+
+    # cold and warm start
     with tempfile.TemporaryDirectory() as tmp:
-        cold_wall, cold_in = cold_start(tmp)
-        warm_wall, warm_in = cold_start(tmp)
-    print(f"cold start (fresh interpreter, empty numba cache): {cold_wall:.1f} s wall, {cold_in:.1f} s import+compile+run")
-    print(f"warm start (numba cache filled):                   {warm_wall:.1f} s wall, {warm_in:.1f} s import+run")
+        cold_wall, cold_in, cold_err = cold_start(tmp, eps)
+        warm_wall, warm_in, warm_err = cold_start(tmp, eps)
+    head = COMPILE_NOTICE.split("{")[0]
+    notice = [ln for ln in cold_err.splitlines() if ln.startswith(head)]
+    print(f"cold start (fresh interpreter, empty NUMBA_CACHE_DIR): {cold_wall:.1f} s wall ({cold_in:.1f} s import + "
+          f"compile + run); compile notice lines on stderr: {len(notice)}")
+    print(f"warm start (cache filled): {warm_wall:.2f} s wall ({warm_in:.2f} s import + run); notice lines: "
+          f"{sum(ln.startswith(head) for ln in warm_err.splitlines())}")
+
+    print("\n| target | goal | measured | |")
+    print("|---|---|---|---|")
+    ratio = ref[1] / t_e2e
+    for what, goal, got, ok in (
+            ("simulate() end to end, default method", "<= 2 ms", f"{t_e2e * 1e3:.2f} ms", t_e2e <= 2e-3),
+            (f"  vs plain reference ({ref[0]}), equal or better accuracy", ">= 1000x",
+             f"{ratio:.0f}x ({err_e2e:.1e} m vs {ref[3]:.1e} m)", ratio >= 1000 and err_e2e <= ref[3]),
+            ("compiled kernel", "<= 1 ms", f"{t_kernel * 1e3:.2f} ms", t_kernel <= 1e-3),
+            (f"batch, {threads} threads", ">= 2500 /s", f"{nogil:.0f} /s", nogil >= 2500),
+            ("first run, empty cache", "<= 5 s + notice", f"{cold_wall:.1f} s, notice {len(notice)}",
+             cold_wall <= 5 and len(notice) == 1),
+            ("cached run incl. import", "<= 1.5 s", f"{warm_wall:.2f} s", warm_wall <= 1.5),
+            (f"memory, {mem_runs}-run batch", "< 1 GB", f"{rss_gb:.2f} GB", rss_gb < 1.0)):
+        print(f"| {what} | {goal} | {got} | {verdict(ok)} |")
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ from scipy.integrate import solve_ivp
 
 G = 9.80665
 PRESET = Path(__file__).resolve().parents[1] / "src" / "atvsim" / "presets" / "paper-fig5.toml"
-MU, F_R, EPS = 0.6, 0.06, 0.02  # FirmGround() defaults (docs: mu 0.6, f_r 0.06, 0.02 m/s)
+MU, F_R = 0.6, 0.06  # FirmGround() defaults (docs: mu 0.6, f_r 0.06)
 A0, A1, T_RAMP = math.pi / 12, math.pi / 4, 10.0
 V_REF = 1.0
 
@@ -92,7 +92,8 @@ class Affine:
 class PlainModel:
     """The benchmark's model and manoeuvre, restated from docs/theory.md."""
 
-    def __init__(self, preset: Path = PRESET) -> None:
+    def __init__(self, eps: float, preset: Path = PRESET) -> None:
+        self.eps = eps  # half-width of the linear zone of the regularised sign, m/s
         d = tomllib.loads(preset.read_text())
         self.B = float(d["gauge"])
         self.hH = float(d["joint_height"])
@@ -122,8 +123,8 @@ class PlainModel:
     # ------------------------------------------------------------------ ground
     def ground(self, u: Unit, vx: float, vy: float, w: float, Mx: Affine, My: Affine):
         """Ground force (Fx, Fy, Mz about the CG) on a unit as affine expressions."""
-        lat = -MU * np.clip((vy + w * u.x) / EPS, -1.0, 1.0)  # per unit load
-        lon = -F_R * np.clip((vx - w * u.y) / EPS, -1.0, 1.0)
+        lat = -MU * np.clip((vy + w * u.x) / self.eps, -1.0, 1.0)  # per unit load
+        lon = -F_R * np.clip((vx - w * u.y) / self.eps, -1.0, 1.0)
         n0 = u.m * G / (2 * u.n)
         nx = u.side / (u.n * self.B)
         ny = u.x / (2 * u.sum_x2)
@@ -181,8 +182,8 @@ class PlainModel:
         return np.array([v1x * math.cos(th1) - v1y * math.sin(th1), v1x * math.sin(th1) + v1y * math.cos(th1),
                          w1, sol[0], sol[1], sol[2], V_REF - v1x])
 
-    def simulate(self, t_out: np.ndarray, rtol: float = 1e-6, atol: float = 1e-8) -> np.ndarray:
-        """RK45 from 0 to t_out[-1], restarted at the end of the ramp; rows [x1, y1, theta1, v1x, v1y, w1]."""
+    def simulate(self, t_out: np.ndarray, rtol: float = 1e-6, atol: float = 1e-8, method: str = "RK45") -> np.ndarray:
+        """solve_ivp from 0 to t_out[-1], restarted at the end of the ramp; rows [x1, y1, theta1, v1x, v1y, w1]."""
         self.nfev = 0
         s = self.initial_state()
         rows = []
@@ -190,7 +191,7 @@ class PlainModel:
         for ta, tb in ((0.0, T_RAMP), (T_RAMP, t_end)):
             keep = (t_out >= ta) & ((t_out < tb) if tb < t_end else (t_out <= tb))
             te = np.append(t_out[keep], tb) if tb < t_end else t_out[keep]
-            sol = solve_ivp(self.rhs, (ta, tb), s, method="RK45", t_eval=te, rtol=rtol, atol=atol)
+            sol = solve_ivp(self.rhs, (ta, tb), s, method=method, t_eval=te, rtol=rtol, atol=atol)
             if not sol.success:
                 raise RuntimeError(sol.message)
             s = sol.y[:, -1]
@@ -201,8 +202,12 @@ class PlainModel:
 if __name__ == "__main__":
     import time
 
-    pm = PlainModel()
+    import sys
+
+    eps, method = float(sys.argv[1]), sys.argv[2]  # e.g. 2e-5 LSODA
+    pm = PlainModel(eps)
     t_out = np.linspace(0.0, 50.0, 1001)
     t0 = time.perf_counter()
-    Y = pm.simulate(t_out)
-    print(f"{time.perf_counter() - t0:.2f} s, {pm.nfev} evaluations; final x1, y1 = {Y[-1, 0]:.6f}, {Y[-1, 1]:.6f}")
+    Y = pm.simulate(t_out, method=method)
+    print(f"{method} eps {eps:g}: {time.perf_counter() - t0:.2f} s, {pm.nfev} evaluations; "
+          f"final x1, y1 = {Y[-1, 0]:.6f}, {Y[-1, 1]:.6f}")

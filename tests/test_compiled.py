@@ -19,6 +19,7 @@ from atvsim.core import integrate as ci
 from atvsim.core import state as S
 from atvsim.model.drivers import PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
 from atvsim.sim.assembly import model_array
+from atvsim.sim.options import DEFAULT_METHOD, FALLBACK_METHOD, METHODS
 from atvsim.sim.scenario import load_scenario
 from atvsim import ArticulationLimit, Model, SimulationError, Stall, simulate
 from atvsim.model.terrain import FirmGround, SoftGround, Terrain, UnitContact
@@ -163,6 +164,13 @@ def test_compiled_methods_reject_user_terrain_and_bad_settings():
 
     with pytest.raises(ConfigError, match="built-in terrain"):
         simulate(Model(VEH, Viscous(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3)), 1.0, method="ros23")
+    with pytest.raises(ConfigError, match="built-in terrain"):
+        simulate(Model(VEH, Viscous(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3)), 1.0, method=DEFAULT_METHOD)
+    # without a method named, such a model runs on the fallback: the same run as LSODA named
+    user = Model(VEH, Viscous(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3))
+    assert METHODS[DEFAULT_METHOD].backend == "compiled" and FALLBACK_METHOD == "LSODA"
+    default, lsoda = simulate(user, 1.0), simulate(user, 1.0, method="LSODA")
+    assert default.nfev == lsoda.nfev and np.array_equal(default["v1x"], lsoda["v1x"])
     with pytest.raises(ConfigError, match="method = 'rk5'"):
         simulate(Model(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3)), 1.0, method="rk5")
     with pytest.raises(ConfigError, match="max_steps"):

@@ -113,7 +113,7 @@ def test_documented_defaults():
     assert DEFAULT_REGULARISATION_SPEED == 0.02 and FirmGround().regularisation_speed == 0.02
     assert (FirmGround().mu, FirmGround().f_r, SoftGround().eps_steer, SoftGround().eps_long) == (0.6, 0.06, 0.6, 0.06)
     opts = SolverOptions()
-    assert opts.dt == 0.05 and opts.method == "LSODA"
+    assert opts.dt == 0.05 and opts.method == "ros4"
     assert (opts.rtol, opts.atol, opts.max_events) == (1e-6, 1e-8, 64)
     assert inspect.signature(Model).parameters["events"].default == (LiftOff(),)
     # dt = 0.05 by default: 2 s give 41 rows

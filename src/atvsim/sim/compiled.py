@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core import integrate as ci
 from ..core import state as S
-from ..errors import ConfigError
+from ..errors import ConfigError, SimulationError
 from ..model.events import event_by_id
 from .assembly import Model, named_state
 from .options import METHODS, SolverOptions
@@ -39,6 +39,15 @@ def failure_message(method: str, info: np.ndarray) -> str:
     if code == ci.FAIL_NONFINITE:
         reason += f" of {S.STATE_NAMES[int(info[ci.INFO_FAIL_INDEX])]}"
     return f"solver {method!r} failed at t = {info[ci.INFO_T]:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason}"
+
+
+def nonfinite_input_message(model: Model, t: float, x: np.ndarray) -> str | None:
+    """The message naming the non-finite inputs at ``(t, x)`` (the solve_ivp path's wording), if any."""
+    try:
+        model.solve(t, x)
+    except SimulationError as exc:
+        return str(exc) if str(exc).startswith("non-finite input") else None
+    return None
 
 
 def check_model(model: Model, method: str) -> None:
@@ -104,6 +113,8 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, opti
         message = next((r.message for r in records if r.terminal and r.time == t_reach), "event")
     elif status == "failed":
         message = f"{failure_message(options.method, info)} (state {named_state(raw['x_final'])})"
+        if int(info[ci.INFO_FAIL]) == ci.FAIL_NONFINITE:
+            message = nonfinite_input_message(model, t_reach, raw["x_final"]) or message
     if progress is not None:
         progress(t_reach)
     return RawRun(t=t_all, Y=Y, status=status, message=message, events=records, nfev=int(info[ci.INFO_NFEV]),

@@ -19,7 +19,7 @@ from .. import _validate as v
 from ..core import integrate as ci
 from ..errors import ConfigError
 
-__all__ = ["Method", "METHODS", "DEFAULT_METHOD", "SolverOptions", "MAX_OUTPUT_ROWS"]
+__all__ = ["Method", "METHODS", "DEFAULT_METHOD", "FALLBACK_METHOD", "SolverOptions", "MAX_OUTPUT_ROWS"]
 
 
 @dataclass(frozen=True)
@@ -65,8 +65,12 @@ METHODS: dict[str, Method] = {m.name: m for m in (
     Method("DOP853", "scipy", 8, True, -1, "solve_ivp Dormand-Prince 8(5,3)"),
     Method("RK23", "scipy", 3, True, -1, "solve_ivp Bogacki-Shampine 3(2)"),
 )}
-#: The method used when none is given.
-DEFAULT_METHOD = "LSODA"
+#: The method used when none is given: the fastest accurate one (docs/performance.md). Compiled
+#: code cannot run a user terrain model (a Python `Terrain` subclass): for those `atvsim.simulate`
+#: uses `FALLBACK_METHOD` unless a method is named.
+DEFAULT_METHOD = "ros4"
+#: The default method for models the compiled methods cannot run.
+FALLBACK_METHOD = "LSODA"
 #: Largest number of output rows a run may ask for (t_end / dt).
 MAX_OUTPUT_ROWS = 5_000_000
 #: Default step of the fixed-step method, s.
@@ -80,7 +84,9 @@ class SolverOptions:
     Parameters
     ----------
     method : str, optional
-        A name in `METHODS` (default `DEFAULT_METHOD`).
+        A name in `METHODS` (default `DEFAULT_METHOD`, ``"ros4"``; `atvsim.simulate`
+        runs a user terrain model with `FALLBACK_METHOD`, ``"LSODA"``, unless
+        ``method=`` is passed to it).
     rtol, atol : float, optional
         Relative and absolute tolerances of the adaptive methods (defaults 1e-6 and 1e-8);
         rtol in [1e-13, 0.1], atol in [1e-15, 1].

@@ -6,7 +6,7 @@ Layout (every key is checked; unknown keys are rejected with their name)::
     terrain = "firm"                # preset, a terrain TOML path, or a table
     t_end = 50.0                    # s
     dt = 0.05                       # output interval, s
-    method = "LSODA"                # a method of atvsim.sim.options.METHODS (compiled: "ros4", ...)
+    method = "ros4"                 # a method of atvsim.sim.options.METHODS (default "ros4"; "LSODA", ...)
     rtol = 1e-6                     # also atol, step, first_step, max_step, max_steps: SolverOptions
     formulation = "consistent"      # or "paper": the paper's (26)-(33) as printed
 

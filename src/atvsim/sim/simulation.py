@@ -18,7 +18,7 @@ from .. import _validate as v
 from ..errors import ConfigError, SimulationError
 from . import compiled, ivp
 from .assembly import Model
-from .options import SolverOptions
+from .options import DEFAULT_METHOD, FALLBACK_METHOD, SolverOptions
 from .results import TimeResponse
 from .runs import build_response
 
@@ -65,7 +65,8 @@ def simulate(
         (``atvsim.core.state.STATE_NAMES``). Default `Model.initial_state`: at the
         origin along +x, rolling without slip at the drive's reference speed.
     options : SolverOptions, optional
-        Method, tolerances, steps and output times (default `SolverOptions()`).
+        Method, tolerances, steps and output times (default `SolverOptions()`:
+        the compiled ``"ros4"``, or ``"LSODA"`` for a user terrain model).
     raise_on_failure : bool, optional
         Raise `SimulationError` if the solver fails (default); with False,
         return what was computed with ``success=False``.
@@ -83,6 +84,8 @@ def simulate(
     if not isinstance(model, Model):
         raise ConfigError(f"model = {model!r}: expected an atvsim.Model (Model(vehicle, terrain, drive, steer))")
     opts = resolve_options(options, solver)
+    if not model.compiled and opts.compiled and opts.method == DEFAULT_METHOD and "method" not in solver:
+        opts = opts.replace(method=FALLBACK_METHOD)  # the default, for a model compiled code cannot run
     t_end = v.real("t_end", t_end, gt=0, le=MAX_T_END, unit="s")
     x = model.initial_state(x0)
     t_out = opts.output_times(t_end)
