@@ -7,10 +7,9 @@ live in the core and are re-exported here for convenience.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from .. import _validate as v
 from ..core import kinematics as ck
@@ -28,6 +27,9 @@ from ..core.kinematics import (  # noqa: F401  (re-exported)
 )
 from ..errors import ConfigError
 from ..model.vehicle import Vehicle
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "KINEMATICS_COLUMNS",
@@ -148,6 +150,8 @@ def kinematics_table(vehicle: Vehicle, alpha: Any, speed: float = 1.0) -> pd.Dat
     """
     s = steady_no_slip(vehicle, np.atleast_1d(np.asarray(alpha, dtype=float)), speed)
     left_inside = s["alpha"] >= 0
+    import pandas as pd  # imported when needed: pandas takes 0.25 s to import
+
     return pd.DataFrame(
         {
             "alpha_rad": s["alpha"],

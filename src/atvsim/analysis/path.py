@@ -17,7 +17,6 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from scipy.integrate import quad, solve_ivp
 
 from .. import _validate as v
 from ..core import kinematics as ck
@@ -103,6 +102,9 @@ def simulate_path(
     t_out = np.linspace(0.0, (n_out - 1) * dt, n_out)
     if t_out[-1] < t_end - 1e-12:
         t_out = np.append(t_out, t_end)
+
+    # imported here: scipy.integrate takes 0.3 s to import
+    from scipy.integrate import quad, solve_ivp
 
     L1H, L2H = vehicle.L1H, vehicle.L2H
 

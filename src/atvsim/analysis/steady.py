@@ -26,10 +26,9 @@ import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from .. import _validate as v
 from ..core import dynamics as cd
@@ -43,6 +42,9 @@ from ..model.vehicle import Vehicle
 from ..sim.assembly import STANDARD_GRAVITY, Model
 from ..sim.simulation import simulate
 from .kinematics import check_alpha
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["SteadyState", "steady_turn", "steady_sweep", "skid_steer_turn", "skid_comparison", "STEADY_COLUMNS", "parse_rule"]
 
@@ -358,6 +360,8 @@ def steady_sweep(
                 last_good[sign] = st
         seed_first = results[int(order[0])]
         rows += [_row(results[i]) for i in range(a.size)]
+    import pandas as pd  # imported when needed: pandas takes 0.25 s to import
+
     return pd.DataFrame(rows, columns=list(STEADY_COLUMNS))
 
 
@@ -444,6 +448,8 @@ def skid_comparison(
         ratio = sk.power / r.power_W if sk.converged else math.nan
         rows.append((r.alpha_rad, r.R1_m, r.power_W, sk.power if sk.converged else math.nan, ratio,
                      bool(r.converged), sk.converged))
+    import pandas as pd  # imported when needed: pandas takes 0.25 s to import
+
     return pd.DataFrame(rows, columns=["alpha_rad", "R1_m", "power_articulated_W", "power_skid_W",
                                        "power_ratio_skid_over_articulated", "converged_articulated",
                                        "converged_skid"])

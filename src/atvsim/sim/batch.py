@@ -22,10 +22,9 @@ row per run; trajectories are kept only if asked, within ``max_memory``.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from .. import _validate as v
 from ..core import integrate as ci
@@ -38,6 +37,9 @@ from .options import METHODS, SolverOptions
 from .results import TimeResponse
 from .runs import output_columns, response_labels
 from .simulation import MAX_T_END, resolve_options
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["simulate_batch", "SUMMARY_COLUMNS"]
 
@@ -52,6 +54,8 @@ SUMMARY_COLUMNS = (
 def _columns(vary: Mapping[str, Any] | pd.DataFrame | None) -> tuple[dict[str, np.ndarray], int]:
     if vary is None:
         return {}, 1
+    import pandas as pd  # imported when needed: pandas takes 0.25 s to import
+
     items = vary.items() if not isinstance(vary, pd.DataFrame) else ((c, vary[c].to_numpy()) for c in vary.columns)
     cols: dict[str, np.ndarray] = {}
     n = None
@@ -262,5 +266,7 @@ def _summary(cols: dict[str, np.ndarray], n: int, XF: np.ndarray, EV: np.ndarray
         "energy_J": INFO[:, ci.INFO_ENERGY], "n_events": n_ev, "nfev": INFO[:, ci.INFO_NFEV].astype(np.int64),
         "nsteps": INFO[:, ci.INFO_NSTEPS].astype(np.int64), "message": messages,
     })
+    import pandas as pd  # imported when needed: pandas takes 0.25 s to import
+
     return pd.DataFrame(data)
 

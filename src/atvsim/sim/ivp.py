@@ -15,7 +15,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..core.events import before_start, crossed
 from ..core.steppers import stage_time
@@ -40,6 +39,9 @@ def _event_side_value(ev: Event, g: float) -> float:
 def run(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, options: SolverOptions,
         progress: Callable[[float], None] | None = None) -> RawRun:
     """Integrate ``model`` from ``x0`` at t = 0 to ``t_end`` with `scipy.integrate.solve_ivp`."""
+    # imported here: scipy.integrate takes 0.3 s to import (compiled runs need none)
+    from scipy.integrate import solve_ivp
+
     counter = {"nfev": 0}
     events: list[Event] = list(model.events)
     records: list[EventRecord] = []
@@ -151,6 +153,8 @@ def run(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, options: 
 def _failure_point(fun: Any, ta: float, tb: float, x: np.ndarray, options: SolverOptions,
                    ivp_events: list[Any]) -> tuple[float, float]:
     """Re-run a failed segment with dense output to find where the solver stopped and its last step."""
+    from scipy.integrate import solve_ivp
+
     try:
         sol = solve_ivp(fun, (ta, tb), x, method=options.method, rtol=options.rtol, atol=options.atol,
                         max_step=options.max_step, events=ivp_events or None, dense_output=True)

@@ -14,13 +14,15 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from ..errors import ConfigError
 from ..io import atomic_write, parquet_bytes, write_bytes_atomic
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["TimeResponse", "EventRecord", "UNITS", "column_name"]
 
@@ -217,6 +219,8 @@ class TimeResponse:
     # ------------------------------------------------------------------ export
     def to_pandas(self) -> pd.DataFrame:
         """A table: one row per output time (a batch: per run and time, with a ``run`` column)."""
+        import pandas as pd  # imported when needed: pandas takes 0.25 s to import
+
         if self.ntraces == 0:
             data: dict[str, np.ndarray] = {"t_s": self.time}
             for lab in self.labels:
