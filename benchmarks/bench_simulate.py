@@ -47,8 +47,10 @@ import numpy as np
 
 from atvsim import FirmGround, LiftOff, Model, PrescribedSteer, Ramp, SpeedHold, preset, simulate, simulate_batch
 from atvsim.core import controls as C
+from atvsim.core import runinfo as R
 from atvsim.core import state as S
-from atvsim.core._jit import COMPILE_NOTICE, jit
+from atvsim.core import steppers as st
+from atvsim.core._jit import COMPILE_NOTICE, borrow, jit, keep_alive
 from atvsim.sim import compiled as cp
 from atvsim.sim.options import DEFAULT_METHOD
 
@@ -84,12 +86,33 @@ def pos_error(xy, exact):
 def _eval_loop(p, c, T, Y, reps):
     """``reps`` passes of one full right-hand-side evaluation at each (T[i], Y[i])."""
     n = Y.shape[1]
-    xe, u, z, dx, ws = np.empty(n), np.empty(S.N_INPUT), np.empty(S.N_UNKNOWN), np.empty(n), np.empty(C.RHS_WORKSPACE)
+    own = (np.empty(n), np.empty(S.N_INPUT), np.empty(S.N_UNKNOWN), np.empty(n), np.empty(C.RHS_WORKSPACE))
+    xe, u, z, dx, ws = borrow(own[0]), borrow(own[1]), borrow(own[2]), borrow(own[3]), borrow(own[4])
+    p, c, T, Y = borrow(p), borrow(c), borrow(T), borrow(Y)  # as the integrators: no reference counting
     acc = 0.0
     for _ in range(reps):
         for i in range(T.shape[0]):
             C.full_rhs(p, c, T[i], Y[i], xe, u, z, dx, ws)
             acc += dx[S.V1X]
+    keep_alive(own)
+    return acc
+
+
+@jit
+def _jacobian_loop(p, c, T, Y, t_stop, reps, info):
+    """``reps`` passes of (one full evaluation + the ros4 Jacobian there) at each (T[i], Y[i]), as in a
+    step: the Jacobian reuses the evaluation's factored matrix. Evaluations are counted in ``info``."""
+    n = Y.shape[1]
+    own_wk, own_f0 = st.new_work(n), np.empty(n)
+    wk, f0 = st.borrow_work(own_wk), borrow(own_f0)
+    p, c, T, Y, info = borrow(p), borrow(c), borrow(T), borrow(Y), borrow(info)
+    acc = 0.0
+    for _ in range(reps):
+        for i in range(T.shape[0]):
+            st.evaluate(p, c, T[i], t_stop, Y[i], wk.xe, wk.u, wk.z, f0, wk.ws, info)
+            st.jacobian(p, c, T[i], t_stop, Y[i], f0, wk, info)
+            acc += wk.J[S.V1X, S.V1X]
+    keep_alive((own_wk, own_f0))
     return acc
 
 
@@ -139,7 +162,7 @@ def main() -> None:
     print(f"# atvsim benchmark: Fig. 7 ramp, 50 s, speed hold 1 m/s, firm ground (regularisation {eps:g} m/s), "
           f"1001 rows, rtol {RTOL:g}, atol {ATOL:g}")
     print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {os.cpu_count()} cores, numba threads {threads}; "
-          f"default method {DEFAULT_METHOD!r}")
+          f"default method {DEFAULT_METHOD!r}; load average {os.getloadavg()[0]:.1f}")
 
     model = make_model(eps)
     exact = simulate(model, T_END, dt=0.05, method="ros4", rtol=1e-11, atol=1e-13)
@@ -163,8 +186,10 @@ def main() -> None:
     rows = []
     for label, fn, rep in ((f"atvsim.simulate() default ({DEFAULT_METHOD})", e2e(), rep_e2e),
                            ("atvsim.simulate(method='LSODA')", e2e("LSODA"), max(3, rep_ref)),
-                           ("atvsim.simulate(method='ros23')", e2e("ros23"), rep_e2e)):
-        fn()
+                           ("atvsim.simulate(method='ros23')", e2e("ros23"), rep_e2e),
+                           ("atvsim.simulate(method='dopri5') (explicit)", e2e("dopri5"), 1)):
+        if rep > 1:
+            fn()  # load the compiled code (a single slow run includes it: 0.1-0.3 s)
         t, res = median_time(fn, rep)
         rows.append((label, t, res.nfev, pos_error(np.column_stack([res["x1_m"], res["y1_m"]]), exact_xy)))
     t_e2e, err_e2e = rows[0][1], rows[0][3]
@@ -194,18 +219,33 @@ def main() -> None:
     print(f"output table alone (1001 rows, compiled pass): {t_table * 1e3:.2f} ms; simulate() outside kernel and "
           f"table: {(t_e2e - t_kernel - t_table) * 1e3:.2f} ms")
 
-    # the floor: evaluations x cost of one evaluation (at the run's own states)
+    # where the kernel's time goes, and the floor: evaluations x cost of one evaluation
     Y = r["y"]
     _eval_loop(model.params, model.controls, T_OUT[:2], Y[:2], 1)
     reps = 20
     t_loop, _ = median_time(lambda: _eval_loop(model.params, model.controls, T_OUT, Y, reps), 5)
     per_eval = t_loop / (reps * T_OUT.size)
-    floor_now = nfev * per_eval
-    floor_min = nsteps * 3 * per_eval  # ros4: three new evaluations per accepted step (FSAL), Jacobian free
-    print(f"\nfloor: one RHS evaluation {per_eval * 1e6:.3f} us; the kernel's {nfev} evaluations ({nsteps} steps, "
-          f"{nrej} rejected) cost {floor_now * 1e3:.2f} ms = {floor_now / t_kernel:.0%} of its {t_kernel * 1e3:.2f} ms;")
-    print(f"       {nsteps} steps x 3 evaluations (an analytic Jacobian at no cost) = {floor_min * 1e3:.2f} ms: "
-          f"the kernel is {t_kernel / floor_min:.1f}x that floor")
+    info = np.zeros(R.INFO_SIZE)
+    _jacobian_loop(model.params, model.controls, T_OUT[:2], Y[:2], 2 * T_END, 1, info)
+    info[:] = 0.0
+    t_jl, _ = median_time(lambda: _jacobian_loop(model.params, model.controls, T_OUT, Y, 2 * T_END, reps, info), 5)
+    evals_per_jac = info[R.INFO_NFEV] / (5 * reps * T_OUT.size) - 1.0  # besides the one full evaluation
+    per_jac = t_jl / (reps * T_OUT.size) - per_eval
+    attempts = nsteps + nrej
+    stage_evals = 3 * attempts  # ros4: stages 2, 3 and the end point (FSAL: the end is the next step's start)
+    n_jac = round((nfev - stage_evals) / evals_per_jac)
+    t_stages, t_jac = stage_evals * per_eval, n_jac * per_jac
+    print(f"\nwhere the kernel's {t_kernel * 1e3:.2f} ms go ({nsteps} steps + {nrej} rejected, {nfev} evaluations):")
+    print(f"  stage evaluations   {stage_evals:5d} x {per_eval * 1e6:.3f} us = {t_stages * 1e3:.2f} ms "
+          f"({t_stages / t_kernel:.0%})")
+    print(f"  Jacobians           {n_jac:5d} x {per_jac * 1e6:.3f} us = {t_jac * 1e3:.2f} ms ({t_jac / t_kernel:.0%}; "
+          f"{evals_per_jac:.0f} difference quotients each, one-Newton-step solves on the step's factored matrix)")
+    rest = t_kernel - t_stages - t_jac
+    print(f"  the rest (LU of I - gh J, step control, dense output, events, output rows) {rest * 1e3:.2f} ms "
+          f"({rest / t_kernel:.0%})")
+    floor_min = nsteps * 3 * per_eval
+    print(f"floor: {nsteps} steps x 3 evaluations x {per_eval * 1e6:.3f} us = {floor_min * 1e3:.2f} ms (an exact "
+          f"Jacobian at no cost, no rejected step); the kernel is {t_kernel / floor_min:.1f}x the floor")
 
     # batches
     rng = np.random.default_rng(0)
@@ -220,7 +260,8 @@ def main() -> None:
         print(f"batch, {DEFAULT_METHOD}, {k} thread(s): {n_batch} runs in {t:.2f} s = {rates[k]:.0f} trajectories/s "
               f"({ok} not failed); of which set-up and summaries ~{t_setup:.2f} s")
     if len(rates) > 1:
-        print(f"batch scaling 1 -> {threads} threads: {rates[threads] / rates[1]:.2f}x")
+        print(f"batch scaling 1 -> {threads} threads: {rates[threads] / rates[1]:.2f}x (load average now "
+              f"{os.getloadavg()[0]:.1f}: other processes' share of the {os.cpu_count()} cores)")
     nogil = rates[max(rates)]
 
     # memory
