@@ -197,7 +197,7 @@ def main() -> None:
 
     def kernel():
         return cp.run(model.params, model.controls, x0, T_END, T_OUT, br, DEFAULT_METHOD, RTOL, ATOL, 0.0, 1e300,
-                      10**7)
+                      10**7, summaries=False)  # as simulate() runs it
 
     kernel()
     t_kernel, r = median_time(kernel, rep_e2e)

@@ -142,9 +142,13 @@ def test_mirror_symmetry(terrain):
     a = simulate(Model(VEH, terrain, drive(0.2), ramp(1.0)), 6.0, dt=0.25, rtol=1e-10, atol=1e-12)
     b = simulate(Model(VEH, terrain, drive(-0.2), ramp(-1.0)), 6.0, dt=0.25, rtol=1e-10, atol=1e-12)
     for col, sign in (("x1_m", 1), ("y1_m", -1), ("theta1_rad", -1), ("v1y_m_s", -1), ("w1_rad_s", -1),
-                      ("M_Nm", -1), ("joint_Fy_N", -1), ("joint_Fx_N", 1), ("Mx2_Nm", -1), ("y2_m", -1)):
+                      ("y2_m", -1)):
         assert b[col] == pytest.approx(sign * a[col], abs=1e-6), col
-    assert b["F1L_N"] == pytest.approx(a["F1R_N"], abs=1e-6)
+    # forces and moments: on firm ground a road wheel sticks inside the narrow friction band, and its force
+    # is c_lat N s / eps: a state error of 1e-10 m/s is then 1e-6 of the moment (relative, not absolute)
+    for col, sign in (("M_Nm", -1), ("joint_Fy_N", -1), ("joint_Fx_N", 1), ("Mx2_Nm", -1)):
+        assert b[col] == pytest.approx(sign * a[col], rel=1e-6, abs=1e-6), col
+    assert b["F1L_N"] == pytest.approx(a["F1R_N"], rel=1e-6, abs=1e-6)
 
 
 # ---------------------------------------------------------------- unified form and modes
@@ -174,12 +178,16 @@ def test_prescribed_and_moment_modes_agree_at_a_state(terrain):
 
 
 def test_recorded_moment_reproduces_the_prescribed_run():
+    # Replaying the moment through a table sampled every 0.01 s needs a well-conditioned map from moment to
+    # alpha: a wide friction band (0.02 m/s). With the converged band a road wheel sticks, the moment is set
+    # by the balance, and the sampling error of the table alone moves alpha by tenths of a radian.
+    firm = FirmGround(regularisation_speed=0.02)
     steer = PrescribedSteer(alpha=Sine(amplitude=0.3, period=5.0, offset=0.2))
-    a = simulate(Model(VEH, FirmGround(), ThrustDrive.equal(120.0), steer), 6.0, dt=0.01, x0=dict(v1x=1.0), rtol=1e-9, atol=1e-11)
+    a = simulate(Model(VEH, firm, ThrustDrive.equal(120.0), steer), 6.0, dt=0.01, x0=dict(v1x=1.0), rtol=1e-9, atol=1e-11)
     m = Table(times=tuple(a.time), values=tuple(a["M_Nm"]))
     x0 = dict(v1x=1.0, alpha=float(a["alpha_rad"][0]), alpha_rate=float(a["alpha_rate_rad_s"][0]),
               w1=float(a["w1_rad_s"][0]))
-    b = simulate(Model(VEH, FirmGround(), ThrustDrive.equal(120.0), SteerMoment(moment=m)), 6.0, dt=0.01, x0=x0, rtol=1e-9, atol=1e-11, method="Radau")
+    b = simulate(Model(VEH, firm, ThrustDrive.equal(120.0), SteerMoment(moment=m)), 6.0, dt=0.01, x0=x0, rtol=1e-9, atol=1e-11, method="Radau")
     assert b["alpha_rad"] == pytest.approx(a["alpha_rad"], abs=5e-3)
     assert b["x1_m"][-1] == pytest.approx(a["x1_m"][-1], abs=5e-3)
     assert b["y1_m"][-1] == pytest.approx(a["y1_m"][-1], abs=5e-3)
@@ -277,12 +285,15 @@ def test_nan_from_a_user_terrain_is_named():
     with pytest.raises(ConfigError, match="must be finite"):
         ThrustDrive(front_left=Table(times=(0.0, 1.0, 1.0), values=(10.0, 10.0, float("nan"))))
 
-    # at rest until the reference steps up at t = 1 s; then the speed hold's thrust overflows: the input is named
-    drive = SpeedHold(speed=Step(time=1.0, before=0.0, after=10.0), kp=1e308, ki=0.0, feedforward=False)
-    with pytest.raises(SimulationError, match=r"non-finite input thrust front-left.* at t = ") as err:
-        simulate(Model(VEH, FirmGround(), drive, PrescribedSteer(alpha=0.0), events=()), 3.0, method="RK45")
-    t_reported = float(str(err.value).split("at t = ")[1].split(" s")[0])
-    assert t_reported == 1.0  # the first evaluation after the step
+    # a gain that would make the speed hold's thrust overflow is refused up front (a physical bound)
+    with pytest.raises(ConfigError, match=r"drive.kp = 1e\+308: out of range"):
+        SpeedHold(speed=Step(time=1.0, before=0.0, after=10.0), kp=1e308, ki=0.0, feedforward=False)
+    # a non-finite input met on the solve_ivp path is named, with the time (here: from a NaN speed state)
+    model = Model(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.0), events=())
+    x = model.initial_state()
+    x[4] = float("nan")
+    with pytest.raises(SimulationError, match=r"non-finite input thrust front-left.* at t = 1 s"):
+        model.rhs(1.0, x)
 
 
 def test_result_outputs(tmp_path):

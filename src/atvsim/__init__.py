@@ -13,10 +13,14 @@ units-free core); ``atvsim.plot``, ``atvsim.io`` and ``atvsim.cli`` at the edge.
 """
 
 from .analysis.kinematics import kinematics_table, steady_no_slip
+from .analysis.linearize import OperatingPoint, linearize
 from .analysis.path import simulate_path
 from .analysis.steady import skid_comparison, steady_sweep, steady_turn
 from .errors import ConfigError, SimulationError
 from .model.drivers import (
+    Cylinders,
+    HydraulicSteer,
+    PathFollower,
     PowerDrive,
     PrescribedSteer,
     SpeedHold,
@@ -26,6 +30,7 @@ from .model.drivers import (
     ThrustSplit,
 )
 from .model.events import ArticulationLimit, Event, LiftOff, Stall
+from .model.paths import Arc, Clothoid, ReferencePath, Straight
 from .model.profiles import Constant, Ramp, Sine, Step, Table, parse_profile
 from .model.slope import Slope
 from .model.terrain import FirmGround, SoftGround, Terrain, load_terrain
@@ -36,11 +41,19 @@ from .sim.options import METHODS, SolverOptions
 from .sim.results import EventRecord, TimeResponse
 from .sim.scenario import Scenario, load_scenario
 from .sim.simulation import simulate
+from .sim.stepper import Stepper
 
 __version__ = "0.2.0"
 
 __all__ = [
+    "Arc",
     "ArticulationLimit",
+    "Clothoid",
+    "Cylinders",
+    "HydraulicSteer",
+    "PathFollower",
+    "ReferencePath",
+    "Straight",
     "ConfigError",
     "Constant",
     "Event",
@@ -49,6 +62,7 @@ __all__ = [
     "LiftOff",
     "METHODS",
     "Model",
+    "OperatingPoint",
     "PowerDrive",
     "PrescribedSteer",
     "Ramp",
@@ -63,6 +77,7 @@ __all__ = [
     "SteerMoment",
     "SteerServo",
     "Step",
+    "Stepper",
     "Table",
     "Terrain",
     "ThrustDrive",
@@ -74,6 +89,7 @@ __all__ = [
     "list_presets",
     "load_scenario",
     "load_terrain",
+    "linearize",
     "load_vehicle",
     "parse_profile",
     "preset",

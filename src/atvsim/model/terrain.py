@@ -3,18 +3,18 @@ ground (uniform pressure, resistance coefficients), and how to add your own.
 
 Each terrain is a frozen, keyword-only dataclass, validated at construction,
 with TOML I/O (``kind = "firm"`` or ``"soft"``). The friction law of both is
-that of :mod:`atvsim.core.ground`: lateral resistance ``c_lat dN sign(s_y)``
+that of `atvsim.core.ground`: lateral resistance ``c_lat dN sign(s_y)``
 against the local lateral sliding velocity and longitudinal resistance
 ``c_lon dN sign(v_x - w y)`` along the track line, with ``sign`` regularised as
 ``clip(s / regularisation_speed, -1, 1)``.
 
 Adding a terrain model
 ----------------------
-Subclass :class:`Terrain` and implement :meth:`Terrain.unit_forces` (and
-:meth:`Terrain.load_margin` if its loads are not uniform); register it with
-:func:`register_terrain` to make it loadable from TOML. Built-in models run in
+Subclass `Terrain` and implement `Terrain.unit_forces` (and
+`Terrain.load_margin` if its loads are not uniform); register it with
+`register_terrain` to make it loadable from TOML. Built-in models run in
 compiled code; a user model runs in the Python reference path of
-:func:`atvsim.simulate`.
+`atvsim.simulate`.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from .. import _validate as v
 from ..core import ground as cg
 from ..core import params as P
 from ..errors import ConfigError
-from ..io import read_toml, write_text_atomic
+from ..io import path_exists, read_toml, write_text_atomic
 
 __all__ = [
     "Terrain",
@@ -44,8 +44,14 @@ __all__ = [
     "DEFAULT_REGULARISATION_SPEED",
 ]
 
-#: Default half-width of the viscous zone of the regularised sign, m/s.
-DEFAULT_REGULARISATION_SPEED = 0.02
+#: Smallest friction or resistance coefficient accepted as physical (mu, eps_steer).
+MIN_COEFFICIENT = 1e-3
+
+#: Default half-width of the viscous zone of the regularised sign, m/s. Converged: halving it moves the
+#: steady R1, D1, M (alpha 0.1 and 0.5 rad, 1 m/s, firm and soft ground) and the end point of the Fig. 7
+#: manoeuvre by less than 0.1 % (docs/theory.md, "Convergence of the friction smoothing";
+#: tests/test_regularisation.py; benchmarks/study_regularisation.py).
+DEFAULT_REGULARISATION_SPEED = 2e-5
 
 
 @dataclass(frozen=True)
@@ -82,7 +88,10 @@ class Terrain:
     regularisation_speed : float, optional
         Half-width (m/s) of the linear zone that replaces sign() near zero
         sliding velocity: ``sign(s) -> clip(s / regularisation_speed, -1, 1)``.
-        >= 0; 0 is the hard sign (not usable in time simulation). Default 0.02.
+        >= 0; 0 is the hard sign (not usable in time simulation). Default 2e-5 m/s
+        (`DEFAULT_REGULARISATION_SPEED`): halving it moves steady radii, ICR offsets
+        and steer moments by less than 0.1 %. A wider zone makes explicit methods
+        faster but acts as viscous friction at small sliding speeds.
     name, source : str, optional
         Label and citation.
     """
@@ -93,7 +102,7 @@ class Terrain:
 
     #: "firm" or "soft" for built-ins; user models set their own.
     kind: ClassVar[str] = ""
-    #: core code (:data:`atvsim.core.params.TERRAIN_FIRM` / ``TERRAIN_SOFT``), or None for a Python model.
+    #: core code (`atvsim.core.params.TERRAIN_FIRM` / ``TERRAIN_SOFT``), or None for a Python model.
     core_kind: ClassVar[int | None] = None
 
     def __post_init__(self) -> None:
@@ -162,11 +171,15 @@ class FirmGround(Terrain):
     Parameters
     ----------
     mu : float
-        Coefficient of lateral friction between track and ground, > 0 (<= 5).
+        Coefficient of lateral friction between track and ground, from 0.001 (`MIN_COEFFICIENT`) to 5.
     f_r : float
         Coefficient of longitudinal (motion) resistance, >= 0 (<= 5).
-    regularisation_speed, name, source
-        See :class:`Terrain`.
+    regularisation_speed : float, optional
+        Half-width of the viscous zone of the regularised sign, m/s (see `Terrain`).
+    name : str, optional
+        Label.
+    source : str, optional
+        Citation of the values.
     """
 
     mu: float = 0.6
@@ -176,7 +189,7 @@ class FirmGround(Terrain):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "mu", v.real("mu", self.mu, gt=0, le=5.0))
+        object.__setattr__(self, "mu", v.real("mu", self.mu, ge=MIN_COEFFICIENT, le=5.0))
         object.__setattr__(self, "f_r", v.real("f_r", self.f_r, ge=0, le=5.0))
 
     @property
@@ -191,11 +204,15 @@ class SoftGround(Terrain):
     Parameters
     ----------
     eps_steer : float
-        Steer (lateral) resistance coefficient (paper: epsilon_s), > 0 (<= 5).
+        Steer (lateral) resistance coefficient (paper: epsilon_s), from 0.001 to 5.
     eps_long : float
         Longitudinal resistance coefficient (paper: epsilon_r), >= 0 (<= 5).
-    regularisation_speed, name, source
-        See :class:`Terrain`.
+    regularisation_speed : float, optional
+        Half-width of the viscous zone of the regularised sign, m/s (see `Terrain`).
+    name : str, optional
+        Label.
+    source : str, optional
+        Citation of the values.
     """
 
     eps_steer: float = 0.6
@@ -205,7 +222,7 @@ class SoftGround(Terrain):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "eps_steer", v.real("eps_steer", self.eps_steer, gt=0, le=5.0))
+        object.__setattr__(self, "eps_steer", v.real("eps_steer", self.eps_steer, ge=MIN_COEFFICIENT, le=5.0))
         object.__setattr__(self, "eps_long", v.real("eps_long", self.eps_long, ge=0, le=5.0))
 
     @property
@@ -249,10 +266,10 @@ def load_terrain(path_or_name: str | os.PathLike[str]) -> Terrain:
     """Load a terrain from a TOML file or a shipped preset (``firm``, ``soft``, ``paper-soft``)."""
     s = os.fspath(path_or_name)
     p = Path(s)
-    if not (s.endswith(".toml") or p.exists() or os.sep in s):
+    if not (s.endswith(".toml") or path_exists(p) or os.sep in s):
         if s not in list_terrain_presets():
             raise ConfigError(
-                f"unknown terrain preset {s!r}; available: {', '.join(list_terrain_presets())}, or a TOML file"
+                f"unknown terrain preset {v.show(s)}; available: {', '.join(list_terrain_presets())}, or a TOML file"
             )
         ref = resources.files("atvsim.presets").joinpath("terrain", f"{s}.toml")
         with resources.as_file(ref) as f:

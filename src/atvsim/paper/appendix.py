@@ -2,7 +2,7 @@
 
 Everything here is in the paper's own convention, as printed: body frames with
 x forward and y to the RIGHT (the printed (2)-(5) and (9) are consistent with
-that, see MODEL.md section 1), yaw counter-clockwise, track 1 = inside,
+that; docs/theory.md, "Deviations from the printed paper"), yaw counter-clockwise, track 1 = inside,
 2 = outside, soft ground (the appendix is the soft-ground form), and the
 centrifugal components F_icx, F_icy and the ICR offsets D_i treated as given
 quantities, as the appendix treats them.
@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from .. import _validate as v
 from ..model.terrain import SoftGround
 from ..model.vehicle import Vehicle
 
@@ -250,6 +251,8 @@ def audit(vehicle: Vehicle, terrain: SoftGround | None = None, *, n: int = 200, 
         Columns ``coefficient``, ``verdict`` (``agrees`` / ``differs``), ``max_abs_diff``,
         ``max_rel_diff`` (relative to the largest assembled magnitude), ``reason``.
     """
+    n = v.integer("n", n, ge=1, le=100_000)
+    seed = v.integer("seed", seed, ge=0, le=2**63 - 1)
     pr = Params.of(vehicle, terrain or SoftGround(eps_steer=0.6, eps_long=0.06))
     rng = np.random.default_rng(seed)
     names = [f"a{i}{j}" for i in range(1, 5) for j in range(1, 5)] + ["a32_corrected"] + \

@@ -19,6 +19,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..core import controls as C
+from ..core import events as ce
 from ..core.dynamics import contact_series
 from ..core import outputs as co
 from ..core import params as P
@@ -26,7 +27,8 @@ from ..core import state as S
 from ..core.kinematics import no_slip_yaw_rate, rear_velocity
 from ..core.slope import normal_gravity
 from ..errors import ConfigError, SimulationError
-from ..model.drivers import PowerDrive, PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
+from ..model.drivers import (HydraulicSteer, PathFollower, PowerDrive, PrescribedSteer, SpeedHold, SteerMoment,
+                             SteerServo, ThrustDrive)
 from ..model.events import Event, LiftOff
 from ..model.packing import ControlPacker, PackContext
 from ..model.profiles import Constant, Profile, Table
@@ -55,7 +57,7 @@ FORMULATIONS = ("consistent", "paper")
 PAPER_OPTIONS = ("centrifugal", "icr_moments", "centrifugal_loads")
 
 DRIVES = (ThrustDrive, SpeedHold, PowerDrive)
-STEERS = (PrescribedSteer, SteerMoment, SteerServo)
+STEERS = (PrescribedSteer, SteerMoment, SteerServo, HydraulicSteer, PathFollower)
 
 
 def model_array(
@@ -198,6 +200,17 @@ def _replace_path(obj: Any, path: list[str], value: Any, where: str) -> Any:
     return dataclasses.replace(obj, **{name: _replace_path(getattr(obj, name), path[1:], value, where)})
 
 
+#: Physical bounds of the initial core states (positions within 1e9 m, angles within one turn of
+#: the joint's range, speeds and rates as the inputs' bounds): every force stays finite.
+_STATE_BOUNDS: dict[str, dict[str, Any]] = {
+    "x1": {"ge": -1e9, "le": 1e9, "unit": "m"}, "y1": {"ge": -1e9, "le": 1e9, "unit": "m"},
+    "theta1": {"ge": -1e6, "le": 1e6, "unit": "rad"}, "alpha": {"gt": -math.pi, "lt": math.pi, "unit": "rad"},
+    "v1x": {"ge": -100.0, "le": 100.0, "unit": "m/s"}, "v1y": {"ge": -100.0, "le": 100.0, "unit": "m/s"},
+    "w1": {"ge": -100.0, "le": 100.0, "unit": "rad/s"}, "alpha_rate": {"ge": -100.0, "le": 100.0, "unit": "rad/s"},
+    "speed_error_integral": {"ge": -1e9, "le": 1e9, "unit": "m"},
+}
+
+
 class Model:
     """The assembled model of a run: friendly objects in, the core's flat arrays out.
 
@@ -208,7 +221,7 @@ class Model:
         `FirmGround`, `SoftGround` or a user model (a user model runs only
         with the solve_ivp methods).
     drive : ThrustDrive, SpeedHold or PowerDrive
-    steer : PrescribedSteer, SteerMoment or SteerServo
+    steer : PrescribedSteer, SteerMoment, SteerServo, HydraulicSteer or PathFollower
     events : sequence of Event, optional
         Watched conditions (default: a terminal `LiftOff`); one of each kind.
     gravity : float, optional
@@ -244,7 +257,8 @@ class Model:
         if not isinstance(drive, DRIVES):
             raise ConfigError(f"drive = {drive!r}: expected ThrustDrive, SpeedHold or PowerDrive")
         if not isinstance(steer, STEERS):
-            raise ConfigError(f"steer = {steer!r}: expected PrescribedSteer, SteerMoment or SteerServo")
+            raise ConfigError(f"steer = {steer!r}: expected PrescribedSteer, SteerMoment, SteerServo, "
+                              "HydraulicSteer or PathFollower")
         if terrain.regularisation_speed <= 0:
             raise ConfigError("terrain.regularisation_speed = 0: the dynamics need a value > 0 m/s")
         evs = tuple(events)
@@ -268,7 +282,7 @@ class Model:
         p = model_array(vehicle, terrain, gravity=gravity, formulation=formulation, paper_options=paper_options,
                         slope=slope)
         pk = ControlPacker()
-        ctx = PackContext(vehicle, terrain, self.gravity)
+        ctx = PackContext(vehicle, terrain, self.gravity, float(normal_gravity(p)))
         drive.pack(pk, ctx)
         steer.pack(pk, ctx)
         for ev in evs:
@@ -378,24 +392,30 @@ class Model:
         if isinstance(self.drive, SpeedHold):
             x[S.V1X] = float(self.drive.speed.value(0.0))
         x[S.W1] = no_slip_yaw_rate(x[S.V1X], a0, da0, self.vehicle.L1H, self.vehicle.L2H)
-        for part in (self.drive, self.steer):
-            init = getattr(part, "initial_states", None)
-            if init is not None:
-                init(x, self.controls, self.vehicle)
         names = self.core_state_names
-        if x0 is None:
-            return x
+        given: dict[str, float] = {}
         if isinstance(x0, Mapping):
             for name, val in x0.items():
                 if name not in names:
                     raise ConfigError(f"x0: unknown state {name!r}; allowed are {', '.join(names)}")
-                x[names.index(name)] = v.real(f"x0.{name}", val)
+                given[name] = v.real(f"x0.{name}", val, **_STATE_BOUNDS.get(name, {}))
+            for name, val in given.items():
+                x[names.index(name)] = val
+        # the added states start from the base state given (e.g. a path's arc length from the position) ...
+        for part in (self.drive, self.steer):
+            init = getattr(part, "initial_states", None)
+            if init is not None:
+                init(x, self.controls, self.vehicle)
+        # ... unless named themselves
+        for name, val in given.items():
+            x[names.index(name)] = val
+        if x0 is None or isinstance(x0, Mapping):
             return x
         arr = np.asarray(x0, dtype=float)
         if arr.shape != (self.n_state,):
             raise ConfigError(f"x0: expected {self.n_state} values ({', '.join(names)}), got shape {arr.shape}")
         for i, name in enumerate(names):
-            v.real(f"x0.{name}", float(arr[i]))
+            v.real(f"x0.{name}", float(arr[i]), **_STATE_BOUNDS.get(name, {}))
         return arr.copy()
 
     # ------------------------------------------------------------------ evaluation (the Python path)
@@ -437,8 +457,8 @@ class Model:
     def event_values(self, t: float, x: np.ndarray) -> np.ndarray:
         """Every core event's value at (t, x) (NaN for events that are off); see `atvsim.model.events`."""
         xe, u, z, _ = self.solve(t, x)
-        out = np.empty(C.N_EVENTS)
-        C.eval_events(self.params, self.controls, float(t), xe, u, z, out)
+        out = np.full(C.N_EVENTS, np.nan)
+        ce.event_values(self.params, self.controls, float(t), xe, u, z, out)
         if not self.compiled and C.event_active(self.controls, C.EVENT_LIFT_OFF):
             table = self.output_table(np.array([float(t)]), np.asarray(x, dtype=float).reshape(1, -1))
             margin = table["outputs"][0, co.OUTPUT_NAMES.index("load_margin")]

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core import integrate as ci
 from ..core import state as S
-from ..errors import ConfigError, SimulationError
+from ..errors import ConfigError
 from ..model.events import event_by_id
 from .assembly import Model, named_state
 from .options import METHODS, SolverOptions
@@ -41,20 +41,46 @@ def failure_message(method: str, info: np.ndarray) -> str:
     return f"solver {method!r} failed at t = {info[ci.INFO_T]:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason}"
 
 
-def nonfinite_input_message(model: Model, t: float, x: np.ndarray) -> str | None:
-    """The message naming the non-finite inputs at ``(t, x)`` (the solve_ivp path's wording), if any."""
-    try:
-        model.solve(t, x)
-    except SimulationError as exc:
-        return str(exc) if str(exc).startswith("non-finite input") else None
-    return None
+#: Largest |h lambda| on the negative real axis for which classical RK4 is stable (2.785; Hairer &
+#: Wanner, Solving ODEs II, Fig. IV.2.1); dopri5's interval is longer (3.3), so one bound serves both.
+EXPLICIT_STABILITY = 2.785
 
 
-def check_model(model: Model, method: str) -> None:
-    """Refuse what the compiled methods cannot run (user terrain models)."""
+def friction_time_scale(model: Model) -> float:
+    """The relaxation time of a track sliding inside the friction band, s.
+
+    The regularised friction force of a track is ``c N s / v_r`` for a sliding
+    speed ``s`` inside the band ``|s| < v_r`` (``c`` the larger resistance
+    coefficient, ``N`` its normal load, ``v_r`` the terrain's
+    ``regularisation_speed``): on a unit of mass ``N / g`` that is a decay
+    rate ``c g / v_r``, and its inverse is the time scale returned.
+    """
+    coeffs = model.terrain.coefficients
+    return float(model.terrain.regularisation_speed) / (max(coeffs) * float(model.gravity))
+
+
+def check_model(model: Model, options: SolverOptions) -> None:
+    """Refuse what the compiled methods cannot run.
+
+    A user terrain model (the compiled methods know the built-in ones), and a
+    fixed step of an explicit method (rk4, dopri5 with ``fixed_step``) above
+    its stability limit on the friction band, ``EXPLICIT_STABILITY`` times
+    `friction_time_scale`: there the sliding speeds of the tracks oscillate
+    from step to step and the result is wrong without any error being raised.
+    """
+    method = options.method
     if not model.compiled:
         raise ConfigError(f"method = {method!r}: compiled methods need a built-in terrain (FirmGround, SoftGround); "
                           f"{type(model.terrain).__name__} runs with a solve_ivp method such as 'LSODA'")
+    explicit = method in ("rk4", "dopri5")
+    if explicit and (options.fixed_step or not options.info.adaptive):
+        limit = EXPLICIT_STABILITY * friction_time_scale(model)
+        h = options.fixed_step_size
+        if h > limit:
+            raise ConfigError(
+                f"step = {h:g} s: method = {method!r} with a fixed step is unstable above {limit:.3g} s on this "
+                f"terrain (friction band regularisation_speed = {model.terrain.regularisation_speed:g} m/s); "
+                "give step <= that, or use an adaptive method such as 'ros4' or 'LSODA'")
 
 
 def step_settings(options: SolverOptions) -> tuple[float, float, int, bool]:
@@ -67,8 +93,12 @@ def step_settings(options: SolverOptions) -> tuple[float, float, int, bool]:
 
 def run(p: np.ndarray, c: np.ndarray, x0: np.ndarray, t_end: float, t_out: np.ndarray, breaks: np.ndarray,
         method: str, rtol: float, atol: float, h: float, max_step: float, max_steps: int,
-        fixed_step: bool = False, max_events: int = 64) -> dict[str, Any]:
-    """One compiled integration; returns the raw arrays (``y``, ``x_final``, ``events``, ``info``)."""
+        fixed_step: bool = False, max_events: int = 64, summaries: bool = True) -> dict[str, Any]:
+    """One compiled integration; returns the raw arrays (``y``, ``x_final``, ``events``, ``info``).
+
+    The state size is ``x0``'s; events are in time order (at most ``max_events`` kept). With
+    ``summaries=False`` the run summaries in ``info`` are NaN and each step is cheaper.
+    """
     x0 = np.asarray(x0, dtype=float)
     y = np.zeros((t_out.size, x0.shape[0]))
     xf = np.zeros(x0.shape[0])
@@ -76,9 +106,24 @@ def run(p: np.ndarray, c: np.ndarray, x0: np.ndarray, t_end: float, t_out: np.nd
     info = np.zeros(ci.INFO_SIZE)
     ci.integrate(p, c, np.asarray(x0, dtype=float), 0.0, float(t_end), t_out, breaks, METHODS[method].code,
                  rtol, atol, h, max_step if math.isfinite(max_step) else 1e300, int(max_steps), bool(fixed_step),
-                 y, xf, ev, info)
+                 y, xf, ev, info, summaries=summaries)
     n = int(info[ci.INFO_N_OUT])
     return {"y": y[:n], "x_final": xf, "events": ev[: int(info[ci.INFO_N_EVENTS])], "info": info}
+
+
+def input_cause(model: Model, t: float, x: np.ndarray) -> str | None:
+    """The non-finite inputs at (t, x), named, if any (the cause of a failure that the core saw as singular)."""
+    from ..errors import SimulationError
+
+    try:
+        with np.errstate(all="ignore"):
+            model.solve(t, x)
+    except SimulationError as exc:
+        msg = str(exc)
+        return msg if msg.startswith("non-finite input") else None
+    except Exception:  # noqa: BLE001 - only a diagnosis; the failure is reported anyway
+        return None
+    return None
 
 
 def event_records(model: Model, ev_rows: np.ndarray) -> list[EventRecord]:
@@ -96,10 +141,10 @@ def event_records(model: Model, ev_rows: np.ndarray) -> list[EventRecord]:
 def simulate(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, options: SolverOptions,
              progress: Callable[[float], None] | None = None) -> RawRun:
     """Integrate ``model`` from ``x0`` at t = 0 to ``t_end`` in compiled code."""
-    check_model(model, options.method)
+    check_model(model, options)
     h, max_step, max_steps, fixed = step_settings(options)
     raw = run(model.params, model.controls, x0, t_end, t_out, np.asarray(model.breakpoints), options.method,
-              options.rtol, options.atol, h, max_step, max_steps, fixed, options.max_events)
+              options.rtol, options.atol, h, max_step, max_steps, fixed, options.max_events, summaries=False)
     info = raw["info"]
     records = event_records(model, raw["events"])
     t_all = t_out[: raw["y"].shape[0]]
@@ -113,8 +158,9 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, opti
         message = next((r.message for r in records if r.terminal and r.time == t_reach), "event")
     elif status == "failed":
         message = f"{failure_message(options.method, info)} (state {named_state(raw['x_final'])})"
-        if int(info[ci.INFO_FAIL]) == ci.FAIL_NONFINITE:
-            message = nonfinite_input_message(model, t_reach, raw["x_final"]) or message
+        cause = input_cause(model, t_reach, raw["x_final"])
+        if cause:  # a non-finite input, not the dynamics, is to blame
+            message = f"solver {options.method!r} failed at t = {t_reach:.6g} s: {cause}"
     if progress is not None:
         progress(t_reach)
     return RawRun(t=t_all, Y=Y, status=status, message=message, events=records, nfev=int(info[ci.INFO_NFEV]),

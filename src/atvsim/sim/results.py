@@ -11,7 +11,7 @@ the command line prints. Kinematic paths use the same type.
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -57,6 +57,18 @@ _unit(("phi1L", "phi1R", "phi2L", "phi2R"), "rad", "rad", "track slip angle")
 _unit(("load_margin",), "1", "", "smallest normal load / mean load (< 0: lift-off)")
 _unit(("F1L", "F1R", "F2L", "F2R"), "N", "N", "track driving force")
 _unit(("M",), "N m", "Nm", "steer moment (+ on the front unit)")
+# hydraulic steering and path following (atvsim.core.artsteer)
+_unit(("p1_rel", "p2_rel"), "1", "", "line pressure / relief pressure (state)")
+_unit(("path_s_hat",), "m", "m", "arc-length state of the path follower")
+_unit(("valve_opening",), "1", "", "valve opening in [-1, 1] (> 0 feeds line 1, turning left)")
+_unit(("p1", "p2"), "Pa", "Pa", "steering line pressure")
+_unit(("F_cyl_left", "F_cyl_right"), "N", "N", "steering cylinder force (> 0 pushing)")
+_unit(("q1", "q2"), "m^3/s", "m3_s", "net oil inflow of a steering line")
+_unit(("hydraulic_power",), "W", "W", "hydraulic power into the steering lines")
+_unit(("cross_track",), "m", "m", "cross-track error (+ left of the path)")
+_unit(("heading_error", "alpha_ref"), "rad", "rad", "path follower: heading error, commanded articulation")
+_unit(("path_s",), "m", "m", "arc length of the projection on the path")
+_unit(("speed_cap",), "m/s", "m_s", "speed cap of the path ahead")
 for _k in (1, 2):
     for _s in ("L", "R"):
         _unit((f"res{_k}{_s}_Fx", f"res{_k}{_s}_Fy"), "N", "N", "ground force on the track, body frame")
@@ -279,7 +291,7 @@ class TimeResponse:
         ax : matplotlib Axes (a sequence of 4 for the dynamics panels), optional
             Drawn on if given; otherwise a new figure. ``axes=`` is accepted too.
         **kw
-            Passed to the plot function (e.g. ``label`` for a path).
+            Passed to the plot function (``label`` for a path, ``title`` for a dynamic run).
 
         Returns
         -------
@@ -293,13 +305,5 @@ class TimeResponse:
             return pl.plot_traces(self, ax=ax, **kw)
         if self.kind == "path":
             return pl.plot_path(self, ax=ax, **kw)
-        return pl.plot_simulation(self, axes=ax)
+        return pl.plot_simulation(self, axes=ax, **kw)
 
-
-def response(time: np.ndarray, groups: Mapping[str, tuple[Sequence[str], np.ndarray]], **meta: Any) -> TimeResponse:
-    """Build a `TimeResponse` from ``{"states": (labels, array), "inputs": ..., "outputs": ...}``."""
-    st = groups.get("states", ((), np.zeros((time.size, 0))))
-    inp = groups.get("inputs", ((), np.zeros((time.size, 0))))
-    out = groups.get("outputs", ((), np.zeros((time.size, 0))))
-    return TimeResponse(time=time, states=st[1], inputs=inp[1], outputs=out[1], state_labels=tuple(st[0]),
-                        input_labels=tuple(inp[0]), output_labels=tuple(out[0]), **meta)
