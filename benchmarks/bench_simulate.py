@@ -101,7 +101,7 @@ def _eval_loop(p, c, T, Y, reps):
 @jit
 def _jacobian_loop(p, c, T, Y, t_stop, reps, info):
     """``reps`` passes of (one full evaluation + the ros4 Jacobian there) at each (T[i], Y[i]), as in a
-    step: the Jacobian reuses the evaluation's factored matrix. Evaluations are counted in ``info``."""
+    step. Evaluations are counted in ``info``."""
     n = Y.shape[1]
     own_wk, own_f0 = st.new_work(n), np.empty(n)
     wk, f0 = st.borrow_work(own_wk), borrow(own_f0)
@@ -239,7 +239,7 @@ def main() -> None:
     print(f"  stage evaluations   {stage_evals:5d} x {per_eval * 1e6:.3f} us = {t_stages * 1e3:.2f} ms "
           f"({t_stages / t_kernel:.0%})")
     print(f"  Jacobians           {n_jac:5d} x {per_jac * 1e6:.3f} us = {t_jac * 1e3:.2f} ms ({t_jac / t_kernel:.0%}; "
-          f"{evals_per_jac:.0f} difference quotients each, one-Newton-step solves on the step's factored matrix)")
+          f"{evals_per_jac:.0f} difference quotients each)")
     rest = t_kernel - t_stages - t_jac
     print(f"  the rest (LU of I - gh J, step control, dense output, events, output rows) {rest * 1e3:.2f} ms "
           f"({rest / t_kernel:.0%})")

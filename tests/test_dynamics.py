@@ -139,8 +139,11 @@ def test_straight_running_closed_form(terrain, extra):
 def test_mirror_symmetry(terrain):
     ramp = lambda s: PrescribedSteer(alpha=Ramp(start=0.0, stop=s * 0.5, duration=3.0))  # noqa: E731
     drive = lambda d: SpeedHold(speed=1.5, split=__import__("atvsim").ThrustSplit(differential=d))  # noqa: E731
-    a = simulate(Model(VEH, terrain, drive(0.2), ramp(1.0)), 6.0, dt=0.25, rtol=1e-10, atol=1e-12)
-    b = simulate(Model(VEH, terrain, drive(-0.2), ramp(-1.0)), 6.0, dt=0.25, rtol=1e-10, atol=1e-12)
+    # LSODA, as written: ros4's one-sided difference quotients are not mirror images of each other, and on
+    # the narrow band that asymmetry reaches 3e-6 of the moment at rtol 1e-10
+    kw = dict(dt=0.25, rtol=1e-10, atol=1e-12, method="LSODA")
+    a = simulate(Model(VEH, terrain, drive(0.2), ramp(1.0)), 6.0, **kw)
+    b = simulate(Model(VEH, terrain, drive(-0.2), ramp(-1.0)), 6.0, **kw)
     for col, sign in (("x1_m", 1), ("y1_m", -1), ("theta1_rad", -1), ("v1y_m_s", -1), ("w1_rad_s", -1),
                       ("y2_m", -1)):
         assert b[col] == pytest.approx(sign * a[col], abs=1e-6), col

@@ -2,11 +2,9 @@
 
 Checks against: the matrix from seven residual evaluations (the assembly the
 closed form replaced), at random states in both formulations, both steering
-modes, on level ground and on slopes, both grounds; the exact solution of the
-perturbed system for the one-Newton-step solve of the Jacobian's difference
-quotients (second order in the distance); and the complex-step Jacobian of
-`atvsim.analysis.linearize` (exact to rounding) for the integrators' Jacobian,
-level and on a slope.
+modes, on level ground and on slopes, both grounds; and the complex-step
+Jacobian of `atvsim.analysis.linearize` (exact to rounding) for the
+integrators' Jacobian, level and on a slope.
 """
 
 from __future__ import annotations
@@ -80,47 +78,15 @@ def test_solve_equals_the_seven_evaluation_solve():
                 assert z == pytest.approx(zr, rel=1e-9, abs=1e-9)
 
 
-def test_one_newton_step_solve_error_is_the_second_order_term():
-    """`solve_unknowns_frozen` with the factored matrix A0 of a nearby solve z0: for the affine
-    residual its error is exactly A0^-1 (A0 - A)(z0 - z), second order in the distance (the
-    Jacobian's difference quotients rely on it); A0, A and z from numpy at both points."""
-    rng = np.random.default_rng(9)
-    n = S.N_UNKNOWN
-    checked = 0
-    for p in (model_array(VEH, FirmGround(), slope=Slope(angle=0.2, fall_heading=0.5)),
-              model_array(VEH, SoftGround()), model_array(VEH, FirmGround(), formulation="paper")):
-        for _ in range(10):
-            x, u = _random_state(rng)
-            x[S.V1Y], x[S.W1] = rng.uniform(-0.01, 0.01), rng.uniform(-0.03, 0.03)  # wheels in the linear zone
-            for mode in (S.MODE_MOMENT, S.MODE_PRESCRIBED):
-                ws, basis, z0 = np.zeros(cd.WORKSPACE_SIZE), np.zeros(18), np.zeros(n)
-                cd.fill_basis(p, x, basis)
-                assert cd.solve_unknowns_ws(p, x, u, mode, basis, z0, ws)
-                A0, xd = np.zeros((n, n)), x.copy()
-                cd.system_matrices(p, x, u, mode, A0, np.zeros((n, n)))
-                xd[S.V1Y] += 2e-3
-                xd[S.W1] -= 4e-3
-                bd, z_exact, z_newton, A = np.zeros(18), np.zeros(n), np.zeros(n), np.zeros((n, n))
-                cd.fill_basis(p, xd, bd)
-                cd.system_matrices(p, xd, u, mode, A, np.zeros((n, n)))
-                assert cd.solve_from_basis(p, xd, u, mode, bd, z_exact)
-                assert cd.solve_from_basis_frozen(p, xd, u, mode, bd, z_newton, ws)
-                predicted = np.linalg.solve(A0, (A0 - A) @ (z0 - z_exact))
-                assert z_newton - z_exact == pytest.approx(predicted, rel=1e-6, abs=1e-11)
-                if np.abs(predicted).max() > 1e-6:
-                    checked += 1
-    assert checked > 20  # the perturbation moved the matrix in most cases
-
-
 @pytest.mark.parametrize("slope", [None, Slope(angle=0.25, fall_heading=2.0)])
-@pytest.mark.parametrize("terrain", [FirmGround(), SoftGround()])
+@pytest.mark.parametrize("terrain", [FirmGround(regularisation_speed=0.02), SoftGround(regularisation_speed=0.02)])
 def test_integrator_jacobian(slope, terrain):
-    """The Rosenbrock steppers' Jacobian (difference quotients with one-Newton-step solves) equals
-    the difference quotients with full solves (same steps) to their rounding noise (2e-5 of each
-    row's scale), and the
-    exact complex-step Jacobian of the core right-hand side to the quotients' truncation error,
-    at states with wheels in the linear zone of the friction law (moment mode, constant thrusts:
-    inputs independent of the state). On a slope the heading column is differenced too."""
+    """The Rosenbrock steppers' Jacobian equals difference quotients of the right-hand side taken
+    here (same steps) to their rounding noise (2e-5 of each row's scale), and the exact
+    complex-step Jacobian of the core right-hand side to the quotients' truncation error, at
+    states with wheels in the linear zone of the friction law (a 0.02 m/s band; moment mode,
+    constant thrusts: inputs independent of the state). On a slope the heading column is
+    differenced too (it turns the weight in the body frame)."""
     model = Model(VEH, terrain, ThrustDrive(front_left=40.0, front_right=45.0, rear_left=40.0, rear_right=45.0),
                   SteerMoment(moment=30.0), events=(), slope=slope)
     p, c = model.params, model.controls

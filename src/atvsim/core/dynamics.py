@@ -257,24 +257,14 @@ def solve_unknowns_from_basis(p, x, u, mode, basis, z):
 
 
 #: Scratch floats needed by `solve_unknowns_ws` (after an 18-float ground basis):
-#: the 6x6 matrix (row by row, LU-factored after a solve), two residuals, six pivot rows,
-#: the solved unknowns, and two floats for the caller (`atvsim.core.steppers` stamps the point
-#: of the last solve there).
-WORKSPACE_SIZE = 36 + 12 + 6 + 6 + 2
+#: the 6x6 matrix (row by row, LU-factored after a solve), two residuals, six pivot rows.
+WORKSPACE_SIZE = 36 + 12 + 6
 WS_MATRIX = 0
 WS_R0 = 36
 WS_R1 = 42
 WS_PIV = 48
-WS_Z = 54
-WS_STAMP = 60
-#: ``rhs_ws``'s scratch size (the ground basis, then the solve's scratch) and the positions in it
-#: of the factored matrix, the unknowns and the stamp.
+#: ``rhs_ws``'s scratch size (the ground basis, then the solve's scratch).
 RHS_WS_SIZE = 18 + WORKSPACE_SIZE
-RHS_WS_MATRIX = 18 + WS_MATRIX
-RHS_WS_STAMP = 18 + WS_STAMP
-#: A scratch array one float longer than ``RHS_WS_SIZE`` asks ``rhs_ws`` for a difference-quotient
-#: evaluation (`solve_unknowns_frozen`) with the factored matrix it holds.
-RHS_WS_FROZEN_SIZE = RHS_WS_SIZE + 1
 
 
 @inline
@@ -303,34 +293,7 @@ def solve_unknowns_at(p, x, u, mode, basis, z, ws, o):
     for i in range(n):
         z[i] = -r0[i]
     system_matrix(p, x, mode, basis, ca, sa, ws, o + WS_MATRIX)
-    ok = solve_small(ws, o + WS_MATRIX, z, n, ws, o + WS_PIV)
-    for i in range(n):
-        ws[o + WS_Z + i] = z[i]
-    return ok
-
-
-@inline
-def solve_unknowns_frozen(p, x, u, mode, basis, z, ws, o):
-    """Unknowns at a point near the one of the last solve in ``ws``, by one Newton step with its matrix.
-
-    ``ws[o:]`` holds the factored matrix ``A0`` and the unknowns ``z0`` of a
-    solve at a nearby point (`solve_unknowns_at`); the residual ``R`` is
-    affine in ``z``, so ``z = z0 - A0^-1 R(z0)`` is the exact solution up to
-    ``O(|A - A0| |z - z0|)``: second order in the distance to that point.
-    Used for the difference quotients of a Jacobian, where it is as accurate
-    as a full solve (error of the order of the quotient's own truncation
-    error) for the cost of one residual evaluation and one back substitution.
-    """
-    n = S.N_UNKNOWN
-    ca = cos(x[S.ALPHA])
-    sa = sin(x[S.ALPHA])
-    gr1x, gr1y, gr2x, gr2y = slope_gravity(p, x[S.THETA1], ca, sa)
-    r = ws[o + WS_R0 : o + WS_R0 + n]
-    residual_cs(p, x, u, ws[o + WS_Z : o + WS_Z + n], mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, r)
-    lu_solve(ws, o + WS_MATRIX, ws, o + WS_PIV, r, n)
-    for i in range(n):
-        z[i] = ws[o + WS_Z + i] - r[i]
-    return True
+    return solve_small(ws, o + WS_MATRIX, z, n, ws, o + WS_PIV)
 
 
 @inline
@@ -485,18 +448,10 @@ def solve_unknowns_reference(p, x, u, mode, z):
 
 @inline
 def rhs_ws(p, x, u, mode, dx, z, ws):
-    """`rhs` with caller-owned scratch ``ws`` (``RHS_WS_SIZE`` floats); no allocation.
-
-    With ``RHS_WS_FROZEN_SIZE`` floats, whose solve part holds a solve at a
-    nearby point, the unknowns come from `solve_unknowns_frozen` (the
-    difference quotients of `atvsim.core.steppers.jacobian`).
-    """
+    """`rhs` with caller-owned scratch ``ws`` (``RHS_WS_SIZE`` floats); no allocation."""
     basis = ws[0:18]
     fill_basis(p, x, basis)
-    if ws.shape[0] == RHS_WS_FROZEN_SIZE:
-        ok = solve_unknowns_frozen(p, x, u, mode, basis, z, ws, 18)
-    else:
-        ok = solve_unknowns_at(p, x, u, mode, basis, z, ws, 18)
+    ok = solve_unknowns_at(p, x, u, mode, basis, z, ws, 18)
     state_derivative(p, x, u, mode, z, dx)
     dx[S.SPEED_ERROR_INTEGRAL] = 0.0
     return ok
@@ -536,12 +491,6 @@ def solve_unknowns(p, x, u, mode, z):
 def solve_from_basis(p, x, u, mode, basis, z):
     """`solve_unknowns_from_basis` for Python callers (tests)."""
     return solve_unknowns_from_basis(p, x, u, mode, basis, z)
-
-
-@jit
-def solve_from_basis_frozen(p, x, u, mode, basis, z, ws):
-    """`solve_unknowns_frozen` for Python callers (tests): ``ws`` holds a solve of `solve_unknowns_ws`."""
-    return solve_unknowns_frozen(p, x, u, mode, basis, z, ws, 0)
 
 
 @inline

@@ -50,7 +50,6 @@ from collections import namedtuple
 import numpy as np
 
 from . import controls as C
-from . import dynamics as D
 from . import params as P
 from . import runinfo as R
 from . import state as S
@@ -101,9 +100,8 @@ G4_A2X, G4_A3X = 1.0, 3.0 / 5.0
 #: Scratch of the steppers (`new_work`): ``K`` stage rows (6, n); ``ytmp``, ``fx`` (n);
 #: ``xe``, ``u``, ``z`` the solved evaluation at the step end; ``ws`` the right-hand side's
 #: scratch; ``J`` (n, n) and ``Tv`` (n) the Jacobian and df/dt, ``W`` (n * n, row by row), ``piv`` the
-#: factored iteration matrix; ``jac`` (time of J, time of the last call, steps since J); ``wsj`` the
-#: right-hand side's scratch for the Jacobian's difference quotients (`jacobian`).
-Work = namedtuple("Work", ("K", "ytmp", "fx", "xe", "u", "z", "ws", "J", "Tv", "W", "piv", "jac", "wsj"))
+#: factored iteration matrix; ``jac`` (time of J, time of the last call, steps since J).
+Work = namedtuple("Work", ("K", "ytmp", "fx", "xe", "u", "z", "ws", "J", "Tv", "W", "piv", "jac"))
 
 JAC_T = 0
 JAC_LAST_T = 1
@@ -117,19 +115,16 @@ def new_work(n):
     jac[JAC_T] = math.nan
     jac[JAC_LAST_T] = math.nan
     jac[JAC_STEPS] = 0.0
-    ws = np.empty(C.RHS_WORKSPACE)
-    ws[D.RHS_WS_STAMP] = math.nan  # no solve yet
     return Work(np.empty((6, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(S.N_INPUT),
-                np.empty(S.N_UNKNOWN), ws, np.zeros((n, n)), np.zeros(n),
-                np.empty(n * n), np.empty(n), jac, np.empty(D.RHS_WS_FROZEN_SIZE))
+                np.empty(S.N_UNKNOWN), np.empty(C.RHS_WORKSPACE), np.zeros((n, n)), np.zeros(n),
+                np.empty(n * n), np.empty(n), jac)
 
 
 @inline
 def borrow_work(wk):
     """`new_work`'s scratch as borrowed views (`atvsim.core._jit.borrow`); the caller keeps ``wk`` alive."""
     return Work(borrow(wk.K), borrow(wk.ytmp), borrow(wk.fx), borrow(wk.xe), borrow(wk.u), borrow(wk.z),
-                borrow(wk.ws), borrow(wk.J), borrow(wk.Tv), borrow(wk.W), borrow(wk.piv), borrow(wk.jac),
-                borrow(wk.wsj))
+                borrow(wk.ws), borrow(wk.J), borrow(wk.Tv), borrow(wk.W), borrow(wk.piv), borrow(wk.jac))
 
 
 @inline
@@ -148,29 +143,13 @@ def evaluate(p, c, t, t_stop, x, xe, u, z, dx, ws, info):
     """
     info[R.INFO_NFEV] += 1.0
     ts = stage_time(t, t_stop)
-    ok = C.full_rhs(p, c, ts, x, xe, u, z, dx, ws)
-    stamp = ws.shape[0] == D.RHS_WS_SIZE  # a full solve: record where (`jacobian` reuses its matrix)
-    if stamp:
-        ws[D.RHS_WS_STAMP] = ts if ok else math.nan
-        ws[D.RHS_WS_STAMP + 1] = state_checksum(x)
-    if not ok:
+    if not C.full_rhs(p, c, ts, x, xe, u, z, dx, ws):
         return R.FAIL_SINGULAR
     for i in range(x.shape[0]):
         if not math.isfinite(dx[i]):
             info[R.INFO_FAIL_INDEX] = i
-            if stamp:
-                ws[D.RHS_WS_STAMP] = math.nan
             return R.FAIL_NONFINITE
     return R.FAIL_NONE
-
-
-@inline
-def state_checksum(x):
-    """A weighted sum of the state: tells whether a workspace's last solve was at ``x``."""
-    acc = 0.0
-    for i in range(x.shape[0]):
-        acc += x[i] * (1.0 + 0.6180339887498949 * i)
-    return acc
 
 
 @inline
@@ -295,25 +274,15 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
     only the world velocity (those columns are exact; on a slope it also turns
     the weight in the body frame and is differenced like the others); with
     alpha prescribed its state and rate do not enter f; without a speed hold
-    neither does the speed-error integral.
-
-    The difference quotients reuse the factored 6x6 matrix of the dynamics at
-    ``(t, x)`` (`atvsim.core.dynamics.solve_unknowns_frozen`: one residual
-    evaluation and one back substitution instead of an assembly and a
-    factorisation). That matrix is the last solve in ``wk.ws`` when it was at
-    ``(t, x)`` (the previous step's end: its stamp says so), else one full
-    evaluation there provides it.
+    neither does the speed-error integral. Each quotient is a full evaluation:
+    reusing the step's factored 6x6 matrix (one Newton step) was measured to
+    cost ros4 accuracy on the narrow friction band, where that matrix moves
+    with 1/eps (docs/performance.md).
     """
     n = x.shape[0]
     J, Tv, yt, fx = wk.J, wk.Tv, wk.ytmp, wk.fx
-    xe, u, z, ws, wsj = wk.xe, wk.u, wk.z, wk.ws, wk.wsj
+    xe, u, z, ws = wk.xe, wk.u, wk.z, wk.ws
     mode = C.mode_of(c)
-    if not (ws[D.RHS_WS_STAMP] == stage_time(t, t_stop) and ws[D.RHS_WS_STAMP + 1] == state_checksum(x)):
-        fail = evaluate(p, c, t, t_stop, x, xe, u, z, fx, ws, info)
-        if fail != R.FAIL_NONE:
-            return fail
-    for i in range(D.RHS_WS_SIZE):
-        wsj[i] = ws[i]
     for i in range(n):
         for jj in range(n):
             J[i, jj] = 0.0
@@ -327,7 +296,7 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
         for i in range(n):
             yt[i] = x[i]
         yt[jj] += dlt
-        fail = evaluate(p, c, t, t_stop, yt, xe, u, z, fx, wsj, info)
+        fail = evaluate(p, c, t, t_stop, yt, xe, u, z, fx, ws, info)
         if fail != R.FAIL_NONE:
             return fail
         for i in range(n):
@@ -338,7 +307,7 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
     dt_ = 1e-7 * max(1.0, abs(t))
     if t + dt_ >= t_stop:
         dt_ = 0.5 * (t_stop - t)
-    fail = evaluate(p, c, t + dt_, t_stop, x, xe, u, z, fx, wsj, info)
+    fail = evaluate(p, c, t + dt_, t_stop, x, xe, u, z, fx, ws, info)
     for i in range(n):
         Tv[i] = (fx[i] - f0[i]) / dt_
     return fail
