@@ -2,7 +2,8 @@
 
 Checks against: the matrix from seven residual evaluations (the assembly the
 closed form replaced), at random states in both formulations, both steering
-modes, on level ground and on slopes, both grounds; and the complex-step
+modes, on level ground and on slopes, on firm and soft ground and on two soils
+(`SoilGround`, whose ground basis depends on the belt speeds); and the complex-step
 Jacobian of `atvsim.analysis.linearize` (exact to rounding) for the
 integrators' Jacobian, level and on a slope.
 """
@@ -14,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from atvsim import FirmGround, Model, SoftGround, SteerMoment, ThrustDrive, preset
+from atvsim import FirmGround, Model, SoftGround, SoilGround, SteerMoment, ThrustDrive, preset
 from atvsim.analysis.linearize import linearize_core
 from atvsim.core import controls as C
 from atvsim.core import dynamics as cd
@@ -38,11 +39,14 @@ def _random_state(rng):
     x[S.W1] = rng.uniform(-1, 1)
     x[S.DALPHA] = rng.uniform(-0.5, 0.5)
     u = rng.normal(0, 80, S.N_INPUT)
+    for k in (S.VT1L, S.VT1R, S.VT2L, S.VT2R):  # belt speeds (read on soil only): near the vehicle's speed
+        u[k] = x[S.V1X] + rng.uniform(-0.3, 0.3)
     return x, u
 
 
 def _models():
-    for terrain in (FirmGround(), SoftGround()):
+    for terrain in (FirmGround(), SoftGround(), SoilGround(soil="dry-sand"),
+                    SoilGround(soil="heavy-clay", pressure="linear")):
         for slope in (None, Slope(angle=0.3, fall_heading=1.0)):
             yield model_array(VEH, terrain, slope=slope)
             for opts in PAPER_VARIANTS:

@@ -137,7 +137,7 @@ def test_level_ground_is_bit_for_bit_the_level_only_model(tmp_path, formulation)
     any unknowns), the load margin and the contact loads are exactly equal; the solved unknowns are
     exactly what the current linear solve (the closed-form matrix, which has no slope terms, and its
     LU) gives for the level-only residual, and agree with the level-only solve to rounding (the
-    solver changed after that commit: matrix in closed form, LU with reciprocal pivots)."""
+    solver changed after that commit: the matrix in closed form, LU on flat storage)."""
     old = _plain_core(tmp_path, "core_level_only", _git_core(LEVEL_ONLY_COMMIT))
     new_files = {f.name: f.read_text() for f in (ROOT / "src/atvsim/core").glob("*.py")}
     new = _plain_core(tmp_path, "core_now", new_files)
@@ -151,19 +151,21 @@ def test_level_ground_is_bit_for_bit_the_level_only_model(tmp_path, formulation)
         po = _repack(pn, Pn, Po)
         for _ in range(25):
             x, u = _random_state(rng, So)
+            un = np.zeros(Sn.N_INPUT)  # the current core's inputs: the same first entries, then belts and torques
+            un[: u.size] = u
             bo, bn = np.zeros(18), np.zeros(18)
             Do.fill_basis(po, x, bo)
-            Dn.fill_basis(pn, x, bn)
+            Dn.fill_basis(pn, x, un, bn)
             assert np.array_equal(bo, bn)
             for mode in (So.MODE_MOMENT, So.MODE_PRESCRIBED):
                 zr = rng.normal(0.0, 50.0, n)
                 ro, rn = np.zeros(n), np.zeros(n)
                 Do.residual(po, x, u, zr, mode, bo, ro)
-                Dn.residual(pn, x, u, zr, mode, bn, rn)
+                Dn.residual(pn, x, un, zr, mode, bn, rn)
                 assert np.array_equal(ro, rn)
                 dxo, zo = np.zeros(So.N_STATE), np.zeros(n)
                 dxn, zn = np.zeros(Sn.N_STATE), np.zeros(n)
-                assert Do.rhs(po, x, u, mode, dxo, zo) and Dn.rhs(pn, x, u, mode, dxn, zn)
+                assert Do.rhs(po, x, u, mode, dxo, zo) and Dn.rhs(pn, x, un, mode, dxn, zn)
                 # the current solve of the level-only residual: exactly the current result
                 r0 = np.zeros(n)
                 Do.residual(po, x, u, np.zeros(n), mode, bo, r0)
@@ -176,7 +178,7 @@ def test_level_ground_is_bit_for_bit_the_level_only_model(tmp_path, formulation)
                 Do.state_derivative(po, x, u, mode, z_ref, dx_ref)
                 assert np.array_equal(zn, z_ref) and np.array_equal(dxn[:-1], dx_ref[:-1])
                 assert zn == pytest.approx(zo, rel=1e-10, abs=1e-9) and dxn == pytest.approx(dxo, rel=1e-10, abs=1e-10)
-                assert Do.min_load_margin(po, x, zn, mode, u) == Dn.min_load_margin(pn, x, zn, mode, u)
+                assert Do.min_load_margin(po, x, zn, mode, u) == Dn.min_load_margin(pn, x, zn, mode, un)
                 dda = np.array([u[So.DDALPHA] if mode == So.MODE_PRESCRIBED else zn[So.DDALPHA_OR_M]])
                 fo, lo = np.zeros((1, 2, 2, 3)), np.zeros((1, 2, 2, 5))
                 fn, ln = np.zeros((1, 2, 2, 3)), np.zeros((1, 2, 2, 5))
