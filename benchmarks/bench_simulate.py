@@ -116,6 +116,18 @@ def _jacobian_loop(p, c, T, Y, t_stop, reps, info):
     return acc
 
 
+@numba.njit(parallel=True)
+def _control_loop(n, m):
+    """A trivial parallel loop (integer arithmetic, no memory traffic): how the machine scales."""
+    s = np.zeros(n)
+    for i in numba.prange(n):
+        acc = 0.0
+        for j in range(m):
+            acc += ((i + j) * 2654435761) % 7
+        s[i] = acc
+    return s.sum()
+
+
 def cold_start(cache_dir, eps):
     code = ("import time; t=time.perf_counter(); import math, atvsim; from atvsim import PrescribedSteer, "
             "SpeedHold, FirmGround, Model; "
@@ -246,6 +258,17 @@ def main() -> None:
     floor_min = nsteps * 3 * per_eval
     print(f"floor: {nsteps} steps x 3 evaluations x {per_eval * 1e6:.3f} us = {floor_min * 1e3:.2f} ms (an exact "
           f"Jacobian at no cost, no rejected step); the kernel is {t_kernel / floor_min:.1f}x the floor")
+    # the steps the accuracy asks for: the same run with no output row inside it (the Rosenbrock
+    # steps end on every output row, so 1001 rows impose about 1000 steps)
+    t2 = np.array([0.0, T_END])
+    k2 = lambda: cp.run(model.params, model.controls, x0, T_END, t2, br, DEFAULT_METHOD, RTOL, ATOL, 0.0, 1e300,  # noqa: E731
+                        10**7, summaries=False)
+    k2()
+    t_k2, r2 = median_time(k2, rep_e2e)
+    ns2, nf2 = int(r2["info"][6]), int(r2["info"][5])
+    floor_acc = ns2 * 3 * per_eval
+    print(f"the same kernel with no output row inside the run: {t_k2 * 1e3:.2f} ms, {ns2} steps, {nf2} evaluations; "
+          f"its floor {ns2} x 3 x {per_eval * 1e6:.3f} us = {floor_acc * 1e3:.2f} ms (ratio {t_k2 / floor_acc:.1f}x)")
 
     # batches
     rng = np.random.default_rng(0)
@@ -260,7 +283,14 @@ def main() -> None:
         print(f"batch, {DEFAULT_METHOD}, {k} thread(s): {n_batch} runs in {t:.2f} s = {rates[k]:.0f} trajectories/s "
               f"({ok} not failed); of which set-up and summaries ~{t_setup:.2f} s")
     if len(rates) > 1:
-        print(f"batch scaling 1 -> {threads} threads: {rates[threads] / rates[1]:.2f}x (load average now "
+        _control_loop(threads, 10)
+        ctl = {}
+        for k in (1, threads):
+            numba.set_num_threads(k)
+            ctl[k], _ = median_time(lambda: _control_loop(8 * threads, 50_000_000), 3)
+        numba.set_num_threads(threads)
+        print(f"batch scaling 1 -> {threads} threads: {rates[threads] / rates[1]:.2f}x; a trivial parallel loop "
+              f"(control) in the same minute: {ctl[1] / ctl[threads]:.2f}x (load average now "
               f"{os.getloadavg()[0]:.1f}: other processes' share of the {os.cpu_count()} cores)")
     nogil = rates[max(rates)]
 
