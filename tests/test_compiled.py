@@ -2,6 +2,9 @@
 scenario, convergence orders, dense output, events and failures."""
 
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +20,7 @@ from atvsim.core import integrate as ci
 from atvsim.core import state as S
 from atvsim.model.drivers import PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
 from atvsim.sim.assembly import model_array
+from atvsim.sim.options import DEFAULT_METHOD, FALLBACK_METHOD, METHODS
 from atvsim.sim.scenario import load_scenario
 from atvsim import ArticulationLimit, Model, SimulationError, Stall, simulate
 from atvsim.model.terrain import FirmGround, SoftGround, Terrain, UnitContact
@@ -170,6 +174,13 @@ def test_compiled_methods_reject_user_terrain_and_bad_settings():
 
     with pytest.raises(ConfigError, match="built-in terrain"):
         simulate(Model(VEH, Viscous(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3)), 1.0, method="ros23")
+    with pytest.raises(ConfigError, match="built-in terrain"):
+        simulate(Model(VEH, Viscous(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3)), 1.0, method=DEFAULT_METHOD)
+    # without a method named, such a model runs on the fallback: the same run as LSODA named
+    user = Model(VEH, Viscous(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3))
+    assert METHODS[DEFAULT_METHOD].backend == "compiled" and FALLBACK_METHOD == "LSODA"
+    default, lsoda = simulate(user, 1.0), simulate(user, 1.0, method="LSODA")
+    assert default.nfev == lsoda.nfev and np.array_equal(default["v1x"], lsoda["v1x"])
     with pytest.raises(ConfigError, match="method = 'rk5'"):
         simulate(Model(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.3)), 1.0, method="rk5")
     with pytest.raises(ConfigError, match="max_steps"):
@@ -298,13 +309,14 @@ def test_lu_solves_like_lapack_and_reports_singular_matrices():
             A = rng.normal(size=(n, n))
             A[0, 0] = 0.0  # forces a row exchange
             b = rng.normal(size=n)
-            LU, piv, y = A.copy(), np.zeros(n), b.copy()
-            assert lu_factor(LU, piv, n)
-            lu_solve(LU, piv, y, n)
+            o = int(rng.integers(0, 4))  # the matrix at an offset in a flat scratch array
+            LU, piv, y = np.concatenate([rng.normal(size=o), A.ravel()]), np.zeros(n + 2), b.copy()
+            assert lu_factor(LU, o, piv, 2, n)
+            lu_solve(LU, o, piv, 2, y, n)
             assert np.allclose(y, np.linalg.solve(A, b), rtol=1e-10, atol=1e-12)
-    S2 = np.array([[1.0, 2.0], [2.0, 4.0]])
-    assert not lu_factor(S2.copy(), np.zeros(2), 2)
-    assert not lu_factor(np.array([[np.nan, 1.0], [1.0, 1.0]]), np.zeros(2), 2)
+    S2 = np.array([1.0, 2.0, 2.0, 4.0])
+    assert not lu_factor(S2.copy(), 0, np.zeros(2), 0, 2)
+    assert not lu_factor(np.array([np.nan, 1.0, 1.0, 1.0]), 0, np.zeros(2), 0, 2)
 
 
 @pytest.mark.parametrize("method", ["LSODA", "ros4"])
@@ -339,3 +351,26 @@ print(sum(len(f.stats.cache_misses) for f in fns), sum(len(f.stats.cache_hits) f
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == ["0", "5"], r.stdout + r.stderr  # no miss, five entry points loaded
     assert "Cannot cache" not in r.stderr, r.stderr
+
+
+def test_compile_notice_once_on_a_cache_miss_and_silent_on_a_hit(tmp_path):
+    """The one-line compile notice on stderr: written when a core function is compiled (an empty
+    numba cache), once per process however many functions compile, and not when it is loaded from
+    the cache. (A small core function, compiled for two signatures, so the child's compile takes a
+    second or two.)"""
+    from atvsim.core._jit import COMPILE_NOTICE
+
+    code = ("import numpy as np\nfrom atvsim.core import outputs as co\n"
+            "row = np.zeros(7)\nco._unit_outputs(row, 0, 1.0, 0.1, 0.2, 0.0, 0.0, 3.0, 4.0, 0.5)\n"
+            "co._unit_outputs(np.zeros(9), 1, 1, 0.1, 0.2, 0.0, 0.0, 3.0, 4.0, 0.5)\nprint(row[0], row[1])\n")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    env.pop("ATVSIM_DISABLE_JIT", None)
+    head = COMPILE_NOTICE.split("{")[0]
+    cold = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+    assert cold.returncode == 0, cold.stderr
+    assert cold.stdout.split() == ["3.0", "4.0"]
+    notices = [ln for ln in cold.stderr.splitlines() if ln.startswith(head)]
+    assert len(notices) == 1 and str(tmp_path) in notices[0], cold.stderr
+    warm = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+    assert warm.returncode == 0 and warm.stdout == cold.stdout
+    assert head not in warm.stderr, warm.stderr

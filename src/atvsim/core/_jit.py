@@ -3,11 +3,11 @@
 Set ``ATVSIM_DISABLE_JIT=1`` to run everything uncompiled (debugging, coverage).
 Compiled functions are cached on disk (``cache=True``) under
 ``$NUMBA_CACHE_DIR`` or ``~/.cache/atvsim``, in a folder named after a hash of
-the core's sources.
+the core's sources. The first compilation in a process writes one line to
+stderr (`COMPILE_NOTICE`); a run from a filled cache is silent.
 ``inline`` marks helpers that are plain Python functions when called from
 Python (broadcasting over numpy arrays) and compiled inline when called from
-compiled code (numba's ``register_jitable``); ``inline_ir`` the same, inlined
-by numba into every caller (for small kernels in hot paths).
+compiled code (numba's ``register_jitable``).
 """
 
 from __future__ import annotations
@@ -41,8 +41,12 @@ if DISABLED:  # pragma: no cover - exercised by setting the variable
     def inline(func: F) -> F:
         return func
 
-    def inline_ir(func: F) -> F:
-        return func
+    def borrow(arr: Any) -> Any:
+        """``arr`` itself (compiled: a view that holds no reference)."""
+        return arr
+
+    def keep_alive(objs: Any) -> None:
+        """Nothing (compiled: keeps ``objs`` alive up to this point)."""
 
     prange = range
 
@@ -71,6 +75,50 @@ else:
 
     numba.config.CACHE_DIR = _cache_dir()
 
+    import llvmlite.binding as _llvm
+
+    #: LLVM's inlining threshold for the core (LLVM's default at -O3 is 250). The core is written as
+    #: many small functions that pass flat arrays; numba compiles each as a separate LLVM function,
+    #: and at the default threshold most calls stay calls (with every array passed as seven words).
+    #: At this threshold LLVM inlines them: the compiled integrators run about a fifth faster.
+    #: (An LLVM command-line option is process-wide and may be given once: the flag on the
+    #: llvmlite module keeps a re-import from giving it twice.)
+    INLINE_THRESHOLD = 3000
+    if not getattr(_llvm, "_atvsim_inline_threshold", None):
+        _llvm.set_option("atvsim", f"-inline-threshold={INLINE_THRESHOLD}")
+        _llvm._atvsim_inline_threshold = INLINE_THRESHOLD  # type: ignore[attr-defined]
+
+    import sys
+
+    from numba.core import event as _event
+
+    #: The line written to stderr when the core starts compiling (an empty or stale cache).
+    COMPILE_NOTICE = "atvsim: compiling (first run only): the numerical core is compiled once and cached in {}"
+
+    class _CompileNotice(_event.Listener):  # type: ignore[misc]
+        """Writes `COMPILE_NOTICE` once per process, at the first compilation of a core function.
+
+        numba raises the "numba:compile" event only on a cache miss (a cached
+        function is loaded without it), so a warm cache stays silent.
+        """
+
+        shown = False
+
+        def on_start(self, event: Any) -> None:
+            if _CompileNotice.shown:
+                return
+            func = getattr(event.data.get("dispatcher"), "py_func", None)
+            if getattr(func, "__module__", "").startswith(__package__ or "atvsim.core"):
+                _CompileNotice.shown = True
+                print(COMPILE_NOTICE.format(numba.config.CACHE_DIR), file=sys.stderr, flush=True)
+
+        def on_end(self, event: Any) -> None:
+            pass
+
+    if not getattr(_event, "_atvsim_compile_notice", None):  # once per process, as the LLVM option
+        _event.register("numba:compile", _CompileNotice())
+        _event._atvsim_compile_notice = True  # type: ignore[attr-defined]
+
     def jit(func: F) -> F:
         """Compile ``func`` in nopython mode with an on-disk cache; ``.py_func`` is the original."""
         return numba.njit(cache=True, fastmath=False)(func)  # type: ignore[no-any-return]
@@ -81,10 +129,6 @@ else:
 
     def inline(func: F) -> F:
         return register_jitable(func)  # type: ignore[no-any-return]
-
-    def inline_ir(func: F) -> F:
-        """`inline`, and inlined by numba itself into every caller (no call left to LLVM's judgement)."""
-        return register_jitable(inline="always")(func)  # type: ignore[no-any-return]
 
     import numpy as _np
 
@@ -97,5 +141,36 @@ else:
     def sin(x: Any) -> Any:
         """sin of a float or of a complex number."""
         return _np.sin(x)
+
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def borrow(typingctx: Any, arr: Any) -> Any:
+        """A view of the array ``arr`` that holds no reference to its memory (a NULL meminfo).
+
+        numba counts references on every array passed to a compiled function
+        that is not inlined (an atomic increment and decrement per array and
+        call); on a view without meminfo these do nothing. The compiled
+        drivers borrow their arguments and scratch arrays once, so the
+        integrator's inner calls pay no reference counting. The caller must
+        keep the owner alive while the view is used (`keep_alive`): the view
+        neither frees nor protects the memory.
+        """
+        if not isinstance(arr, types.Array):
+            return None
+
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            view = context.make_array(arr)(context, builder, value=args[0])
+            view.meminfo = cgutils.get_null_value(view.meminfo.type)
+            return view._getvalue()
+
+        return arr(arr), codegen
+
+    @register_jitable
+    def keep_alive(objs: Any) -> None:
+        """A use of ``objs`` (a tuple of arrays): numba releases a variable after its last use, so
+        owners of `borrow`ed views are passed here at the end of the function that borrows them."""
+        return None
 
     prange = numba.prange

@@ -50,9 +50,10 @@ from collections import namedtuple
 import numpy as np
 
 from . import controls as C
+from . import params as P
 from . import runinfo as R
 from . import state as S
-from ._jit import inline, jit
+from ._jit import borrow, inline, jit
 from .linalg import lu_factor, lu_solve
 
 #: Order of each method's error estimate (the exponent of the step-size controller).
@@ -98,8 +99,8 @@ G4_A2X, G4_A3X = 1.0, 3.0 / 5.0
 
 #: Scratch of the steppers (`new_work`): ``K`` stage rows (6, n); ``ytmp``, ``fx`` (n);
 #: ``xe``, ``u``, ``z`` the solved evaluation at the step end; ``ws`` the right-hand side's
-#: scratch; ``J`` (n, n) and ``Tv`` (n) the Jacobian and df/dt, ``W``, ``piv`` the factored
-#: iteration matrix; ``jac`` (time of J, time of the last call, steps since J).
+#: scratch; ``J`` (n, n) and ``Tv`` (n) the Jacobian and df/dt, ``W`` (n * n, row by row), ``piv`` the
+#: factored iteration matrix; ``jac`` (time of J, time of the last call, steps since J).
 Work = namedtuple("Work", ("K", "ytmp", "fx", "xe", "u", "z", "ws", "J", "Tv", "W", "piv", "jac"))
 
 JAC_T = 0
@@ -116,7 +117,14 @@ def new_work(n):
     jac[JAC_STEPS] = 0.0
     return Work(np.empty((6, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(S.N_INPUT),
                 np.empty(S.N_UNKNOWN), np.empty(C.RHS_WORKSPACE), np.zeros((n, n)), np.zeros(n),
-                np.empty((n, n)), np.empty(n), jac)
+                np.empty(n * n), np.empty(n), jac)
+
+
+@inline
+def borrow_work(wk):
+    """`new_work`'s scratch as borrowed views (`atvsim.core._jit.borrow`); the caller keeps ``wk`` alive."""
+    return Work(borrow(wk.K), borrow(wk.ytmp), borrow(wk.fx), borrow(wk.xe), borrow(wk.u), borrow(wk.z),
+                borrow(wk.ws), borrow(wk.J), borrow(wk.Tv), borrow(wk.W), borrow(wk.piv), borrow(wk.jac))
 
 
 @inline
@@ -134,8 +142,8 @@ def evaluate(p, c, t, t_stop, x, xe, u, z, dx, ws, info):
     Counts it in ``info[INFO_NFEV]``; returns a FAIL_* code (0 if fine).
     """
     info[R.INFO_NFEV] += 1.0
-    ok = C.full_rhs(p, c, stage_time(t, t_stop), x, xe, u, z, dx, ws)
-    if not ok:
+    ts = stage_time(t, t_stop)
+    if not C.full_rhs(p, c, ts, x, xe, u, z, dx, ws):
         return R.FAIL_SINGULAR
     for i in range(x.shape[0]):
         if not math.isfinite(dx[i]):
@@ -262,9 +270,14 @@ def step_dopri5(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, at
 def jacobian(p, c, t, t_stop, x, f0, wk, info):
     """Finite-difference Jacobian ``wk.J`` and df/dt ``wk.Tv`` at ``(t, x)``; returns a FAIL_* code.
 
-    Model structure used: x1, y1 do not enter f; theta1 enters only the world
-    velocity (those columns are exact); with alpha prescribed its state and rate
-    do not enter f; without a speed hold neither does the speed-error integral.
+    Model structure used: x1, y1 do not enter f; on level ground theta1 enters
+    only the world velocity (those columns are exact; on a slope it also turns
+    the weight in the body frame and is differenced like the others); with
+    alpha prescribed its state and rate do not enter f; without a speed hold
+    neither does the speed-error integral. Each quotient is a full evaluation:
+    reusing the step's factored 6x6 matrix (one Newton step) was measured to
+    cost ros4 accuracy on the narrow friction band, where that matrix moves
+    with 1/eps (docs/performance.md).
     """
     n = x.shape[0]
     J, Tv, yt, fx = wk.J, wk.Tv, wk.ytmp, wk.fx
@@ -273,10 +286,8 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
     for i in range(n):
         for jj in range(n):
             J[i, jj] = 0.0
-    th = x[S.THETA1]
-    J[S.X1, S.THETA1] = -x[S.V1X] * math.sin(th) - x[S.V1Y] * math.cos(th)
-    J[S.Y1, S.THETA1] = x[S.V1X] * math.cos(th) - x[S.V1Y] * math.sin(th)
-    for jj in range(3, n):
+    first = S.THETA1 if p[P.SLOPE_ANGLE] != 0.0 else S.THETA1 + 1
+    for jj in range(first, n):
         if mode == S.MODE_PRESCRIBED and (jj == S.ALPHA or jj == S.DALPHA):
             continue
         if jj == S.SPEED_ERROR_INTEGRAL and int(c[C.DRIVE_KIND]) != C.DRIVE_SPEED_HOLD:
@@ -290,6 +301,9 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
             return fail
         for i in range(n):
             J[i, jj] = (fx[i] - f0[i]) / dlt
+    th = x[S.THETA1]
+    J[S.X1, S.THETA1] = -x[S.V1X] * math.sin(th) - x[S.V1Y] * math.cos(th)
+    J[S.Y1, S.THETA1] = x[S.V1X] * math.cos(th) - x[S.V1Y] * math.sin(th)
     dt_ = 1e-7 * max(1.0, abs(t))
     if t + dt_ >= t_stop:
         dt_ = 0.5 * (t_stop - t)
@@ -297,6 +311,15 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
     for i in range(n):
         Tv[i] = (fx[i] - f0[i]) / dt_
     return fail
+
+
+@jit
+def jacobian_at(p, c, t, t_stop, x, f0):
+    """`jacobian` at ``(t, x)`` with ``f0 = f(t, x)`` for Python callers (tests); returns J (n, n)."""
+    wk = new_work(x.shape[0])
+    info = np.zeros(R.INFO_SIZE)
+    jacobian(p, c, t, t_stop, x, f0, wk, info)
+    return wk.J.copy()
 
 
 @inline
@@ -326,9 +349,9 @@ def factor_iteration_matrix(wk, gh, n):
     W, J = wk.W, wk.J
     for i in range(n):
         for jj in range(n):
-            W[i, jj] = -gh * J[i, jj]
-        W[i, i] += 1.0
-    return lu_factor(W, wk.piv, n)
+            W[i * n + jj] = -gh * J[i, jj]
+        W[i * n + i] += 1.0
+    return lu_factor(W, 0, wk.piv, 0, n)
 
 
 @inline
@@ -344,7 +367,7 @@ def step_ros23(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, ato
         return R.FAIL_SINGULAR, 0.0
     for i in range(n):
         k1[i] = f0[i] + h * RD * Tv[i]
-    lu_solve(W, piv, k1, n)
+    lu_solve(W, 0, piv, 0, k1, n)
     for i in range(n):
         yt[i] = x[i] + 0.5 * h * k1[i]
     fail = evaluate(p, c, t + 0.5 * h, t_stop, yt, xe, u, z, F1, ws, info)
@@ -352,7 +375,7 @@ def step_ros23(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, ato
         return fail, 0.0
     for i in range(n):
         k2[i] = F1[i] - k1[i]
-    lu_solve(W, piv, k2, n)
+    lu_solve(W, 0, piv, 0, k2, n)
     for i in range(n):
         k2[i] += k1[i]
         xn[i] = x[i] + h * k2[i]
@@ -371,7 +394,7 @@ def step_ros23(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, ato
         return R.FAIL_NONE, 0.0
     for i in range(n):
         k3[i] = f1[i] - RE32 * (k2[i] - F1[i]) - 2.0 * (k1[i] - f0[i]) + h * RD * Tv[i]
-    lu_solve(W, piv, k3, n)
+    lu_solve(W, 0, piv, 0, k3, n)
     for i in range(n):
         yt[i] = h / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i])
     return R.FAIL_NONE, error_norm(yt, x, xn, rtol, atol)
@@ -392,7 +415,7 @@ def step_ros4(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol
     # (1/(gamma h) - J) g = r  <=>  W g = gamma h r
     for i in range(n):
         g1[i] = gh * (f0[i] + h * G4_C1X * Tv[i])
-    lu_solve(W, piv, g1, n)
+    lu_solve(W, 0, piv, 0, g1, n)
     for i in range(n):
         yt[i] = x[i] + G4_A21 * g1[i]
     fail = evaluate(p, c, t + G4_A2X * h, t_stop, yt, xe, u, z, fs, ws, info)
@@ -400,7 +423,7 @@ def step_ros4(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol
         return fail, 0.0
     for i in range(n):
         g2[i] = gh * (fs[i] + h * G4_C2X * Tv[i] + G4_C21 * g1[i] / h)
-    lu_solve(W, piv, g2, n)
+    lu_solve(W, 0, piv, 0, g2, n)
     for i in range(n):
         yt[i] = x[i] + G4_A31 * g1[i] + G4_A32 * g2[i]
     fail = evaluate(p, c, t + G4_A3X * h, t_stop, yt, xe, u, z, fs, ws, info)
@@ -408,10 +431,10 @@ def step_ros4(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol
         return fail, 0.0
     for i in range(n):
         g3[i] = gh * (fs[i] + h * G4_C3X * Tv[i] + (G4_C31 * g1[i] + G4_C32 * g2[i]) / h)
-    lu_solve(W, piv, g3, n)
+    lu_solve(W, 0, piv, 0, g3, n)
     for i in range(n):
         g4[i] = gh * (fs[i] + h * G4_C4X * Tv[i] + (G4_C41 * g1[i] + G4_C42 * g2[i] + G4_C43 * g3[i]) / h)
-    lu_solve(W, piv, g4, n)
+    lu_solve(W, 0, piv, 0, g4, n)
     for i in range(n):
         xn[i] = x[i] + G4_B1 * g1[i] + G4_B2 * g2[i] + G4_B3 * g3[i] + G4_B4 * g4[i]
     fail = evaluate(p, c, tn, t_stop, xn, xe, u, z, f1, ws, info)
