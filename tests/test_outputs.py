@@ -99,11 +99,12 @@ def test_load_margin_is_the_smallest_load_over_its_mean(kind, steer):
     from atvsim.model.drivers import SteerMoment
     from atvsim.model.terrain import SoftGround
 
-    top = VEH.replace(h1c=0.4, h2c=0.35, hH=0.3, n2=4, L2=0.6, m2=90.0)  # units of different size
+    # units of different size; the rear CG higher, so that each unit has the smallest margin at some time
+    top = VEH.replace(h1c=0.25, h2c=0.45, hH=0.3, n2=4, L2=0.6, m2=90.0)
     terrain = FirmGround() if kind == "firm" else SoftGround()
     steer = steer if steer is not None else SteerMoment(moment=Sine(amplitude=60.0, period=3.0))
     res = simulate(Model(top, terrain, SpeedHold(speed=Sine(amplitude=0.5, period=4.0, offset=2.0)), steer, events=()), 4.0, dt=0.25, x0={"v1x": 2.0})
-    worst = np.full(len(res.time), np.inf)
+    per_unit = []
     for k, u in ((1, top.front), (2, top.rear)):
         if kind == "firm":
             cols = [f"N{k}{s}_k{j + 1}_N" for s in "LR" for j in range(u.road_wheels)]
@@ -111,7 +112,10 @@ def test_load_margin_is_the_smallest_load_over_its_mean(kind, steer):
         else:
             cols = [f"p{k}{s}_{e}_N_m" for s in "LR" for e in ("front", "rear")]
             mean = u.mass * 9.80665 / (2 * u.contact_length)
-        worst = np.minimum(worst, np.min([res[c] for c in cols], axis=0) / mean)
+        per_unit.append(np.min([res[c] for c in cols], axis=0) / mean)
+    worst = np.minimum(*per_unit)
+    if steer is None:  # the swinging moment: each unit binds at some time
+        assert np.any(per_unit[0] < per_unit[1]) and np.any(per_unit[1] < per_unit[0])
     assert res["load_margin"] == pytest.approx(worst, rel=1e-9, abs=1e-12)
     assert np.ptp(res["load_margin"]) > 0.05  # the loads move
 
