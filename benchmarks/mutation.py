@@ -49,11 +49,14 @@ Usage::
     python benchmarks/mutation.py --area events
     python benchmarks/mutation.py --report /tmp/mut.jsonl     # the score of a log
 
-A full run takes about 40 minutes on two shared cores (run it under ``nice -n 10``); each mutation
+A full run takes about an hour on two shared cores (run it under ``nice -n 10``); each mutation
 costs 2-10 s uncompiled, 30-60 s when its first stage needs numba, 1-2 min more for a survivor's
 second stage.
 
-Score (2026-12-14, main merged, ``--report`` of the log): SCORE_LINE
+Score (2026-12-14, main at 828382b merged, ``--report`` of the logs joined): 177 mutations, one of
+them equivalent (A11, not run); of the other 176, 175 are killed and none times out; the survivor,
+P15 (the paper formulation's load terms switched by its centrifugal flag instead of its centrifugal-
+loads flag), needs a run with only one of the two departures on: 99.4 %.
 """
 
 from __future__ import annotations
