@@ -36,7 +36,7 @@ from .assembly import Model
 from .options import METHODS, SolverOptions
 from .results import TimeResponse
 from .runs import output_columns, response_labels
-from .simulation import MAX_T_END, resolve_options
+from .simulation import MAX_T_END, compiled_options
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -126,15 +126,7 @@ def simulate_batch(
         the varied parameters, then `SUMMARY_COLUMNS` (status ``"completed"``,
         ``"event"``, ``"failed"`` or ``"invalid"``).
     """
-    if not isinstance(model, Model):
-        raise ConfigError(f"model = {model!r}: expected an atvsim.Model")
-    if options is None and "method" not in solver:
-        solver = {"method": "ros4", **solver}
-    opts = resolve_options(options, solver)
-    if not opts.compiled:
-        raise ConfigError(f"method = {opts.method!r}: batches run compiled methods: "
-                          f"{', '.join(m for m, i in METHODS.items() if i.backend == 'compiled')}")
-    cb.check_model(model, opts)
+    opts = compiled_options(model, options, solver, "a batch")
     t_end = v.real("t_end", t_end, gt=0, le=MAX_T_END, unit="s")
     mem = v.real("max_memory", max_memory, gt=0, unit="bytes")
     if invalid not in ("raise", "record"):

@@ -14,7 +14,6 @@ import numpy as np
 
 from ..core import outputs as co
 from ..core.integrate import segment_ends
-from ..core import params as P
 from .assembly import Model
 from .assembly import Model, wheel_loads
 from .results import EventRecord, TimeResponse

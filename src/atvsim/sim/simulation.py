@@ -18,11 +18,11 @@ from .. import _validate as v
 from ..errors import ConfigError, SimulationError
 from . import compiled, ivp
 from .assembly import Model
-from .options import DEFAULT_METHOD, FALLBACK_METHOD, SolverOptions
+from .options import DEFAULT_METHOD, FALLBACK_METHOD, METHODS, SolverOptions
 from .results import TimeResponse
 from .runs import build_response
 
-__all__ = ["simulate", "resolve_options"]
+__all__ = ["simulate", "resolve_options", "compiled_options"]
 
 #: Longest run, s.
 MAX_T_END = 1e7
@@ -40,6 +40,26 @@ def resolve_options(options: SolverOptions | None, overrides: Mapping[str, Any])
     if unknown:
         raise ConfigError(f"unknown option {unknown[0]!r}; allowed are {', '.join(sorted(allowed))}")
     return opts.replace(**overrides)
+
+
+def compiled_options(model: Model, options: SolverOptions | None, overrides: Mapping[str, Any],
+                     what: str) -> SolverOptions:
+    """`resolve_options` for ``what`` (batches, the stepper), which runs only compiled methods on ``model``.
+
+    Raises
+    ------
+    ConfigError
+        ``model`` is not a `Model`, the method is not compiled, or the model cannot run compiled
+        (`atvsim.sim.compiled.check_model`).
+    """
+    if not isinstance(model, Model):
+        raise ConfigError(f"model = {model!r}: expected an atvsim.Model")
+    opts = resolve_options(options, overrides)
+    if not opts.compiled:
+        names = ", ".join(m for m, i in METHODS.items() if i.backend == "compiled")
+        raise ConfigError(f"method = {opts.method!r}: {what} needs a compiled method ({names})")
+    compiled.check_model(model, opts)
+    return opts
 
 
 def simulate(

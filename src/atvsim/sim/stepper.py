@@ -44,10 +44,10 @@ from ..model.drivers import (PowerDrive, PrescribedSteer, SpeedHold, SprocketTor
                              ThrustDrive, TrackSpeedDrive)
 from ..model.profiles import Constant
 from .assembly import Model, named_state
-from .compiled import check_model, event_records, failure_message, step_settings
+from .compiled import event_records, failure_message, step_settings
 from .options import METHODS, SolverOptions
 from .results import EventRecord
-from .simulation import resolve_options
+from .simulation import compiled_options
 
 __all__ = ["InputSpec", "INPUTS", "model_inputs", "constant_inputs", "Stepper", "OUTPUT_LABELS"]
 
@@ -200,15 +200,7 @@ class Stepper:
 
     def __init__(self, model: Model, *, x0: Mapping[str, float] | Sequence[float] | None = None, t0: float = 0.0,
                  options: SolverOptions | None = None, **solver: Any) -> None:
-        if not isinstance(model, Model):
-            raise ConfigError(f"model = {model!r}: expected an atvsim.Model")
-        if options is None and "method" not in solver:
-            solver = {"method": "ros4", **solver}
-        opts = resolve_options(options, solver)
-        if not opts.compiled:
-            raise ConfigError(f"method = {opts.method!r}: the stepper needs a compiled method ("
-                              + ", ".join(m for m, i in METHODS.items() if i.backend == "compiled") + ")")
-        check_model(model, opts)
+        opts = compiled_options(model, options, solver, "the stepper")
         self.t = v.real("t0", t0)
         x = model.initial_state(x0)
         self.model, values = constant_inputs(model, t=self.t)
