@@ -185,37 +185,6 @@ def _state(alpha: float, speed: float, v1y: float, w: float) -> np.ndarray:
     return x
 
 
-def _newton(F: Any, y0: np.ndarray, scale: np.ndarray, tol: float, max_iter: int) -> tuple[np.ndarray, bool, int, float]:
-    y = y0.astype(float).copy()
-    r = F(y)
-    norm = float(np.linalg.norm(r))
-    for it in range(1, max_iter + 1):
-        if norm < tol:
-            return y, True, it - 1, norm
-        J = np.empty((r.size, y.size))
-        for k in range(y.size):
-            h = 1e-7 * scale[k]
-            yp = y.copy()
-            yp[k] += h
-            J[:, k] = (F(yp) - r) / h
-        try:
-            dy = np.linalg.solve(J, -r)
-        except np.linalg.LinAlgError:
-            return y, False, it, norm
-        step = 1.0
-        for _ in range(30):
-            yt = y + step * dy
-            rt = F(yt)
-            nt = float(np.linalg.norm(rt))
-            if np.all(np.isfinite(rt)) and nt < norm * (1 - 1e-4 * step):
-                break
-            step *= 0.5
-        else:
-            return y, False, it, norm
-        y, r, norm = yt, rt, nt
-    return y, norm < tol, max_iter, norm
-
-
 def _finish(prob: _Problem, alpha: float, speed: float, v1y: float, w: float, thrusts: Sequence[float],
             ok: bool, it: int, res: float, total: float | None) -> SteadyState:
     x = _state(alpha, speed, v1y, w)
@@ -365,7 +334,7 @@ def _steady_turn(
 def _attempt(prob: _Problem, F: Any, alpha: float, speed: float, rule: ThrustSplit, y0: np.ndarray,
              scale: np.ndarray, tol: float, max_iter: int) -> SteadyState:
     try:
-        y, ok, it, res = _newton(F, y0, scale, tol, max_iter)
+        y, ok, it, res = ss.newton(F, y0, scale, tol, max_iter)
     except FloatingPointError:
         y, ok, it, res = y0, False, 0, math.inf
     return _finish(prob, alpha, speed, y[0], y[1], rule.split(y[2]), ok, it, res, y[2])
@@ -583,7 +552,7 @@ def skid_steer_turn(
     mg = prob.mass * gravity
     y0 = np.array(guess if guess is not None else (0.0, speed / radius, terrain.coefficients[1] * mg, 0.1 * mg))
     try:
-        y, ok, it, res = _newton(F, y0, np.array([1.0, 1.0, mg, mg]), tol, max_iter)
+        y, ok, it, res = ss.newton(F, y0, np.array([1.0, 1.0, mg, mg]), tol, max_iter)
     except FloatingPointError:
         y, ok, it, res = y0, False, 0, math.inf
     return _finish(prob, 0.0, speed, y[0], y[1], thrusts(y), ok, it, res, y[2])

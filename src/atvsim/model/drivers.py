@@ -377,17 +377,8 @@ class PowerDrive:
 
 
 @dataclass(frozen=True, kw_only=True)
-class TrackSpeedDrive:
-    """The four belt speeds as time profiles, m/s (numbers mean constants); soil only.
-
-    Each belt runs at its profile's speed relative to the body (``v_t = r omega_sprocket``;
-    > 0 drives forward); the thrust is the soil's shear for the belt's slip, an output, like
-    the sprocket torque ``r F_x`` that holds the speed.
-
-    Parameters
-    ----------
-    front_left, front_right, rear_left, rear_right : Profile or float
-    """
+class _TrackProfiles:
+    """Four per-track profiles (front-left, front-right, rear-left, rear-right) driving the belts (soil)."""
 
     front_left: Profile | float = 0.0
     front_right: Profile | float = 0.0
@@ -397,16 +388,6 @@ class TrackSpeedDrive:
     def __post_init__(self) -> None:
         for name in _TRACKS:
             object.__setattr__(self, name, _profile(f"drive.{name}", getattr(self, name)))
-
-    @classmethod
-    def equal(cls, speed: float) -> TrackSpeedDrive:
-        """All four belts at one constant speed (m/s)."""
-        vt = v.real("belt speed", speed, unit="m/s")
-        return cls(front_left=vt, front_right=vt, rear_left=vt, rear_right=vt)
-
-    @property
-    def has_state(self) -> bool:
-        return False
 
     @property
     def drives_belts(self) -> bool:
@@ -418,17 +399,44 @@ class TrackSpeedDrive:
             pts.update(getattr(self, name).breakpoints)
         return tuple(sorted(pts))
 
+    def _pack_tracks(self, pk: ControlPacker) -> None:
+        for k, name in enumerate(_TRACKS):
+            pk.profile(C.OFF_TRACK_FL + k, getattr(self, name), f"drive.{name}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class TrackSpeedDrive(_TrackProfiles):
+    """The four belt speeds as time profiles, m/s (numbers mean constants); soil only.
+
+    Each belt runs at its profile's speed relative to the body (``v_t = r omega_sprocket``;
+    > 0 drives forward); the thrust is the soil's shear for the belt's slip, an output, like
+    the sprocket torque ``r F_x`` that holds the speed.
+
+    Parameters
+    ----------
+    front_left, front_right, rear_left, rear_right : Profile or float
+    """
+
+    @classmethod
+    def equal(cls, speed: float) -> TrackSpeedDrive:
+        """All four belts at one constant speed (m/s)."""
+        vt = v.real("belt speed", speed, unit="m/s")
+        return cls(front_left=vt, front_right=vt, rear_left=vt, rear_right=vt)
+
+    @property
+    def has_state(self) -> bool:
+        return False
+
     def pack(self, pk: ControlPacker, ctx: PackContext) -> None:
         """Write this drive into the control array."""
         _require_soil("TrackSpeedDrive", ctx)
         pk.set(C.DRIVE_KIND, C.DRIVE_TRACK_SPEED)
-        for k, name in enumerate(_TRACKS):
-            pk.profile(C.OFF_TRACK_FL + k, getattr(self, name), f"drive.{name}")
+        self._pack_tracks(pk)
         pk.add_outputs(C.DRIVE_N_OUTPUTS, list(C.SOIL_OUTPUT_NAMES))
 
 
 @dataclass(frozen=True, kw_only=True)
-class SprocketTorqueDrive:
+class SprocketTorqueDrive(_TrackProfiles):
     """The four sprocket torques as time profiles, N m (numbers mean constants); soil only.
 
     Each track's belt speed ``v_t`` is a state (``vt_1L`` ...):
@@ -441,15 +449,6 @@ class SprocketTorqueDrive:
     front_left, front_right, rear_left, rear_right : Profile or float
     """
 
-    front_left: Profile | float = 0.0
-    front_right: Profile | float = 0.0
-    rear_left: Profile | float = 0.0
-    rear_right: Profile | float = 0.0
-
-    def __post_init__(self) -> None:
-        for name in _TRACKS:
-            object.__setattr__(self, name, _profile(f"drive.{name}", getattr(self, name)))
-
     @classmethod
     def equal(cls, total: float, split: ThrustSplit | None = None) -> SprocketTorqueDrive:
         """A constant total sprocket torque (N m) shared by ``split`` (default: equally)."""
@@ -460,16 +459,6 @@ class SprocketTorqueDrive:
     def has_state(self) -> bool:
         return True
 
-    @property
-    def drives_belts(self) -> bool:
-        return True
-
-    def breakpoints(self) -> tuple[float, ...]:
-        pts: set[float] = set()
-        for name in _TRACKS:
-            pts.update(getattr(self, name).breakpoints)
-        return tuple(sorted(pts))
-
     def initial_states(self, x: Any, c: Any, vehicle: Any) -> None:
         """Start the belts at the track lines' speeds (zero slip)."""
         x[S.N_STATE:S.N_STATE + 4] = _no_slip_belts(x, vehicle)
@@ -479,8 +468,7 @@ class SprocketTorqueDrive:
         _require_soil("SprocketTorqueDrive", ctx)
         _require_inertia("SprocketTorqueDrive", ctx)
         pk.set(C.DRIVE_KIND, C.DRIVE_TORQUE)
-        for k, name in enumerate(_TRACKS):
-            pk.profile(C.OFF_TRACK_FL + k, getattr(self, name), f"drive.{name}")
+        self._pack_tracks(pk)
         pk.add_states(C.DRIVE_STATES, list(BELT_STATES))
         pk.add_outputs(C.DRIVE_N_OUTPUTS, list(C.SOIL_OUTPUT_NAMES))
 
