@@ -113,16 +113,76 @@ def test_fixed_step_convergence_order(method, order, hs):
     assert abs(slope - order) < 0.5, (errs, slope)
 
 
-def test_dopri5_dense_output_is_fourth_order_or_better():
-    exact_t = np.linspace(0.0, 2.0, 81)[1:]  # outputs between the steps of every h below
+@pytest.mark.parametrize("method,hs,least", [("dopri5", (0.2, 0.1, 0.05), 3.8), ("ros4", (0.05, 0.025, 0.0125), 3.3)])
+def test_dense_output_between_steps_converges_at_the_methods_order(method, hs, least):
+    """Rows between the steps (fixed steps, rows 0.3 or less of a step past a step's end): dopri5's output is of order 4,
+    ros4's stage-based extension of order 3 (local error h^4), so both rows' global errors fall as h^4;
+    a wrong weight of the extension would show order 1 or 2."""
+    exact_t = np.arange(79) * 0.025 + 0.0037  # between the steps of every h below (0.0037 / 0.0125 = 0.3)
     exact = final_state("dopri5", 0.0, t_out=exact_t, fixed=False, rtol=1e-13)
     errs = []
-    hs = np.array([0.2, 0.1, 0.05])
+    hs = np.array(hs)
     for h in hs:
-        y = final_state("dopri5", h, t_out=exact_t + 0.0)
+        y = final_state(method, h, t_out=exact_t)
         errs.append(np.max(np.abs(y - exact)))
     slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
-    assert slope > 3.8, (errs, slope)
+    assert slope > least, (errs, slope)
+
+
+def test_ros4_dense_output_weights_meet_the_order_conditions():
+    """The extension's weights against the Rosenbrock order conditions derived here with sympy from the
+    method's own tableau (Shampine 1982, in the transformed form of Numerical Recipes sec. 16.6) and the
+    fifth stage ``W g5 = gamma h (f(y1) + gamma h f_t)``: with Gamma from the c_ij, the original
+    alpha = A Gamma, beta = alpha + Gamma and b(s) = Gamma^T m(s), the conditions of orders 1-3 must hold
+    for every s, and m(1) must be the step's own weights (the output meets the next step's start)."""
+    import sympy as sp
+
+    from atvsim.core import steppers as st
+
+    R = sp.Rational
+    g = R(1, 2)
+    A = sp.zeros(5, 5)
+    Cm = sp.zeros(5, 5)
+    A[1, 0] = R(2)
+    A[2, 0] = A[3, 0] = R(48, 25)
+    A[2, 1] = A[3, 1] = R(6, 25)
+    Cm[1, 0] = R(-8)
+    Cm[2, 0], Cm[2, 1] = R(372, 25), R(12, 5)
+    Cm[3, 0], Cm[3, 1], Cm[3, 2] = R(-112, 125), R(-54, 125), R(-2, 5)
+    b4 = [R(19, 9), R(1, 2), R(25, 108), R(125, 108)]
+    for j in range(4):
+        A[4, j] = b4[j]  # the fifth stage is evaluated at y1
+    # the tableau in the code is this one
+    assert (st.G4, st.G4_A21, st.G4_C21, st.G4_B1, st.G4_B4) == (0.5, 2.0, -8.0, 19.0 / 9.0, 125.0 / 108.0)
+    Gam = (sp.eye(5) / g - Cm).inv()
+    alpha = A * Gam
+    beta = alpha + Gam - g * sp.eye(5)  # strictly lower part
+    one = sp.ones(5, 1)
+    ai = alpha * one
+    bp = beta * one
+    s = sp.symbols("s")
+    m = sp.Matrix([sp.nsimplify(st.G4_M1[i]) * s + sp.nsimplify(st.G4_M2[i]) * s**2
+                   + sp.nsimplify(st.G4_M3[i]) * s**3 for i in range(5)])
+    b = Gam.T * m
+    conditions = [((b.T * one)[0], s), ((b.T * bp)[0], s**2 / 2 - g * s),
+                  (sum(b[i] * ai[i] ** 2 for i in range(5)), s**3 / 3),
+                  ((b.T * beta * bp)[0], s**3 / 6 - g * s**2 + g**2 * s)]
+    for lhs, rhs in conditions:
+        assert sp.expand(lhs - rhs) == 0, (lhs, rhs)
+    assert list(m.subs(s, 1)) == b4 + [0]
+    # and the fourth-order conditions at s = 1 (the step itself), as a check of the conversion above
+    b1 = b.subs(s, 1)
+    assert sp.simplify(sum(b1[i] * ai[i] ** 3 for i in range(5)) - R(1, 4)) == 0
+    # stability on y' = lam y (z = h lam): the step is A-stable with R(-inf) = 1/3 (not L-stable), and the
+    # extension stays bounded by 1 on the stiff limit for every s (it is a combination of solved stages)
+    z = sp.symbols("z")
+    gs = []
+    for i in range(5):
+        arg = 1 + sum(A[i, j] * gs[j] for j in range(i))
+        gs.append(sp.cancel((z * arg + sum(Cm[i, j] * gs[j] for j in range(i))) / (1 / g - z)))
+    r_inf = sp.limit(1 + sum(m[i] * gs[i] for i in range(5)), z, -sp.oo)
+    assert sp.simplify(r_inf.subs(s, 1) - R(1, 3)) == 0
+    assert max(abs(float(r_inf.subs(s, k / 20))) for k in range(21)) <= 1.0
 
 
 def test_adaptive_error_falls_with_tolerance():

@@ -105,22 +105,25 @@ def lift(tmp_path_factory):
     return sc, ref
 
 
-def test_rosenbrock_rows_are_step_ends_so_the_forces_they_imply_hold(lift):
+def test_rosenbrock_rows_hold_the_forces_they_imply_inside_the_band(lift):
     """A track sliding inside the band makes the lateral forces 1/eps-sensitive to the state. The
-    Rosenbrock methods end a step on every output row (a Hermite interpolant through f at the step
-    ends put the load margin 0.26 off at rtol 1e-6 before; measured on this run). Against LSODA at
-    rtol 1e-10 the rows' load margin (a function of all six accelerations and joint forces) holds to
-    2e-3 and no row before the lift-off at the ramp's end has a negative margin."""
+    Rosenbrock methods' rows come from dense outputs that combine solved stages only (ros4: the
+    extension with a fifth stage, docs/performance.md; ros23: Shampine and Reichelt's). A cubic Hermite
+    interpolant through h f at the step ends put the load margin 0.26 off at rtol 1e-6 (measured on this
+    run): h f carries the band's fast component at the scale 1/eps. Against LSODA at rtol 1e-10 the
+    rows' load margin (a function of all six accelerations and joint forces) holds to 3e-3 (measured
+    2.3e-3 ros4, 2.0e-3 ros23, at a row inside a step; 9.6e-4 for ros4 at rtol 1e-7, so the error is
+    the tolerance's) and no row before the lift-off at the ramp's end has a negative margin."""
     import numpy as np
 
     sc, ref = lift
-    for method in ("ros4", "ros23"):
-        res = sc.run(method=method)
+    for method, rtol, bound in (("ros4", 1e-6, 3e-3), ("ros23", 1e-6, 3e-3), ("ros4", 1e-7, 1.5e-3)):
+        res = sc.run(method=method, rtol=rtol)
         assert res.status == "event" and res.time[-1] == pytest.approx(5.0, abs=1e-9)
         n = res.time.size - 1  # the rows before the event point
         assert np.array_equal(res.time[:n], ref.time[:n])
         err = np.max(np.abs(np.asarray(res["load_margin"])[:n] - np.asarray(ref["load_margin"])[:n]))
-        assert err < (2e-3 if method == "ros4" else 1e-2), (method, err)
+        assert err < bound, (method, rtol, err)
         assert np.all(np.asarray(res["load_margin"])[:n] > 0)
 
 

@@ -10,8 +10,8 @@ times and event location:
 - ``METHOD_ROS23``: the L-stable Rosenbrock W-method 2(3) of Shampine &
   Reichelt (MATLAB's ode23s). Regularised Coulomb friction makes the problem
   mildly stiff: this method's step is set by accuracy, not by stability.
-- ``METHOD_ROS4``: Shampine's L-stable Rosenbrock 4(3), Jacobian at every
-  step. At equal accuracy the cheapest method here for this model.
+- ``METHOD_ROS4``: Shampine's A-stable Rosenbrock 4(3), Jacobian at every
+  step, stage-based dense output of order 3. At equal accuracy the cheapest method here for this model.
 
 With ``fixed_step`` the adaptive methods run at a constant step (no error
 control): the tests use that to measure each method's order.
@@ -169,16 +169,12 @@ def write_outputs(t_out, j, t, h, tn, dense, xn, inclusive, t_lim, y_out):
     return j
 
 
-def _driver(step, order, adaptive_method, land_outputs, name):
+def _driver(step, order, adaptive_method, name):
     """The compiled driver of one method: ``step`` a stepper of `atvsim.core.steppers`.
 
     ``order`` is the order of its error estimate, ``adaptive_method`` whether it
-    has one. With ``land_outputs`` the steps end on the output times (an output
-    row is then a step's end point, never interpolated): the Rosenbrock methods
-    do this because their cubic Hermite interpolant uses f at the step ends,
-    where a stiff component (a track sliding inside the friction band) makes
-    the interpolated state, and the forces it implies, wrong by far more than
-    the tolerance. (A closure over an inlined stepper: numba caches it on disk,
+    has one. Output rows come from the step's dense output (steps are set by
+    accuracy, not by the rows). (A closure over an inlined stepper: numba caches it on disk,
     keyed on the stepper's name; a stepper passed as a first-class function
     argument would not be cacheable.)
     """
@@ -256,19 +252,13 @@ def _driver(step, order, adaptive_method, land_outputs, name):
             remaining = t_stop - t
             hh = min(h, remaining, max_step)
             last = False
-            landed = False
             if hh >= remaining - 1e-12 * max(1.0, abs(t_stop)):
                 hh = remaining
                 last = True
-            elif land_outputs and adaptive and j_out < n_out and t_out[j_out] < t_stop:
-                to_row = t_out[j_out] - t
-                if hh >= to_row - 1e-12 * max(1.0, abs(t_out[j_out])):
-                    hh = to_row
-                    landed = True
             if nsteps >= max_steps:
                 failed = FAIL_MAX_STEPS
                 break
-            tn = t_stop if last else (t_out[j_out] if landed else t + hh)
+            tn = t_stop if last else t + hh
             fail, err = step(p, c, t, hh, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol, fixed_step, fresh)
             # -------------------------------------------- step controller: accept or reject
             if fail != FAIL_NONE or not err <= 1.0:
@@ -312,7 +302,7 @@ def _driver(step, order, adaptive_method, land_outputs, name):
             copy_into(g, gn)
             if adaptive:
                 hnew = step_after_accept(hh, err, order, rejected)
-                h = hnew if not (last or landed) else max(h, hnew)
+                h = hnew if not last else max(h, hnew)
             rejected = False
             fresh = False
             if last:
@@ -355,10 +345,10 @@ def _driver(step, order, adaptive_method, land_outputs, name):
 
 # ---------------------------------------------------------------- entry points, one per method
 
-integrate_rk4 = _driver(step_rk4, ORDER_RK4, False, False, "integrate_rk4")
-integrate_dopri5 = _driver(step_dopri5, ORDER_DOPRI5, True, False, "integrate_dopri5")
-integrate_ros23 = _driver(step_ros23, ORDER_ROS23, True, True, "integrate_ros23")
-integrate_ros4 = _driver(step_ros4, ORDER_ROS4, True, True, "integrate_ros4")
+integrate_rk4 = _driver(step_rk4, ORDER_RK4, False, "integrate_rk4")
+integrate_dopri5 = _driver(step_dopri5, ORDER_DOPRI5, True, "integrate_dopri5")
+integrate_ros23 = _driver(step_ros23, ORDER_ROS23, True, "integrate_ros23")
+integrate_ros4 = _driver(step_ros4, ORDER_ROS4, True, "integrate_ros4")
 
 _INTEGRATORS = {METHOD_RK4: integrate_rk4, METHOD_DOPRI5: integrate_dopri5, METHOD_ROS23: integrate_ros23,
                 METHOD_ROS4: integrate_ros4}

@@ -37,9 +37,11 @@ Methods:
   (1997), order 2 with a 3rd-order error estimate and its continuous extension
   (MATLAB's ode23s); Jacobian by finite differences, refreshed every
   ``JAC_AGE`` steps (order 2 with any Jacobian).
-- ``step_ros4``: Shampine's (1982) L-stable Rosenbrock 4(3) method (the
-  parameters of Press et al., *Numerical Recipes*, sec. 16.6), Jacobian by
-  finite differences at every step, cubic Hermite output.
+- ``step_ros4``: Shampine's (1982) A-stable Rosenbrock 4(3) method
+  (R(-inf) = 1/3; the parameters of Press et al., *Numerical Recipes*,
+  sec. 16.6), Jacobian by finite differences at every step; dense output of
+  order 3 from its stages and a fifth stage solved at the step end (bounded
+  on stiff components, unlike a Hermite interpolant through f).
 """
 
 from __future__ import annotations
@@ -96,6 +98,14 @@ G4_B1, G4_B2, G4_B3, G4_B4 = 19.0 / 9.0, 0.5, 25.0 / 108.0, 125.0 / 108.0
 G4_E1, G4_E2, G4_E3, G4_E4 = 17.0 / 54.0, 7.0 / 36.0, 0.0, 125.0 / 108.0
 G4_C1X, G4_C2X, G4_C3X, G4_C4X = 0.5, -1.5, 121.0 / 50.0, 29.0 / 250.0
 G4_A2X, G4_A3X = 1.0, 3.0 / 5.0
+# Its continuous extension (derived for atvsim, docs/performance.md "Dense output of ros4"): a fifth
+# stage g5 solved at the step end, W g5 = gamma h (f(t + h, y1) + gamma h f_t), and
+# y(t + s h) = y0 + sum_i m_i(s) g_i with m_i(s) = s M1_i + s^2 M2_i + s^3 M3_i: order 3 in s, equal to
+# y1 at s = 1 (m(1) = (b1, b2, b3, b4, 0)), and, being a combination of solved stages only, bounded where
+# a component is stiff (a cubic Hermite interpolant through h f at the ends is not).
+G4_M1 = (187.0 / 27.0, 7.0 / 9.0, -25.0 / 36.0, 125.0 / 108.0, 0.5)
+G4_M2 = (-65.0 / 9.0, -2.0 / 3.0, 25.0 / 18.0, 0.0, -1.5)
+G4_M3 = (65.0 / 27.0, 7.0 / 18.0, -25.0 / 54.0, 0.0, 1.0)
 
 #: Scratch of the steppers (`new_work`): ``K`` stage rows (6, n); ``ytmp``, ``fx`` (n);
 #: ``xe``, ``u``, ``z`` the solved evaluation at the step end; ``ws`` the right-hand side's
@@ -440,7 +450,16 @@ def step_ros4(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol
     fail = evaluate(p, c, tn, t_stop, xn, xe, u, z, f1, ws, info)
     if fail != R.FAIL_NONE:
         return fail, 0.0
-    hermite_dense(h, x, xn, f0, f1, dense)
+    g5 = wk.K[5]
+    for i in range(n):
+        g5[i] = gh * (f1[i] + gh * Tv[i])
+    lu_solve(W, 0, piv, 0, g5, n)
+    for i in range(n):
+        dense[0, i] = x[i]
+        dense[1, i] = G4_M1[0] * g1[i] + G4_M1[1] * g2[i] + G4_M1[2] * g3[i] + G4_M1[3] * g4[i] + G4_M1[4] * g5[i]
+        dense[2, i] = G4_M2[0] * g1[i] + G4_M2[1] * g2[i] + G4_M2[2] * g3[i] + G4_M2[4] * g5[i]
+        dense[3, i] = G4_M3[0] * g1[i] + G4_M3[1] * g2[i] + G4_M3[2] * g3[i] + G4_M3[4] * g5[i]
+        dense[4, i] = 0.0
     if fixed:
         return R.FAIL_NONE, 0.0
     for i in range(n):

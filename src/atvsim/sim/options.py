@@ -52,9 +52,9 @@ class Method:
 #: Integration methods by name.
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("ros4", "compiled", 4, True, ci.METHOD_ROS4,
-           "L-stable Rosenbrock 4(3) (Shampine 1982); friction stiffness sets no step limit; steps end on output rows"),
+           "A-stable Rosenbrock 4(3) (Shampine 1982) with a stage-based dense output; friction stiffness sets no step limit"),
     Method("ros23", "compiled", 2, True, ci.METHOD_ROS23,
-           "Rosenbrock 2(3) W-method (Shampine & Reichelt 1997), reuses its Jacobian; steps end on output rows"),
+           "L-stable Rosenbrock 2(3) W-method (Shampine & Reichelt 1997), reuses its Jacobian"),
     Method("dopri5", "compiled", 5, True, ci.METHOD_DOPRI5,
            "Dormand-Prince 5(4) with dense output (explicit)"),
     Method("rk4", "compiled", 4, False, ci.METHOD_RK4,
