@@ -48,6 +48,12 @@ if DISABLED:  # pragma: no cover - exercised by setting the variable
     def keep_alive(objs: Any) -> None:
         """Nothing (compiled: keeps ``objs`` alive up to this point)."""
 
+    def stack_array(n: int) -> Any:
+        """``np.empty(n)`` (compiled: ``n`` float64 on the stack, see the compiled `stack_array`)."""
+        import numpy
+
+        return numpy.empty(n)
+
     prange = range
 
 else:
@@ -172,5 +178,48 @@ else:
         """A use of ``objs`` (a tuple of arrays): numba releases a variable after its last use, so
         owners of `borrow`ed views are passed here at the end of the function that borrows them."""
         return None
+
+    from numba.core.errors import TypingError
+    from numba.extending import overload
+
+    def stack_array(n: int) -> Any:
+        """A scratch array of ``n`` float64, uninitialised: called from Python, ``np.empty(n)``.
+
+        In compiled code the array lives on the stack of the calling function (no
+        allocation, no reference counting), so ``n`` must be a compile-time constant (an
+        integer literal or a module-level integer constant, not an expression) and the array
+        must not outlive the function that makes it (return or store it nowhere).
+        """
+        return _np.empty(n)
+
+    @intrinsic
+    def _stack_f64(typingctx: Any, n: Any) -> Any:
+        """``n`` (a literal) float64 allocated at the entry of the current function, as a C array without meminfo."""
+        if not isinstance(n, types.IntegerLiteral):
+            return None
+        size = int(n.literal_value)
+        arrty = types.Array(types.float64, 1, "C")
+
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            ary = context.make_array(arrty)(context, builder)
+            data = cgutils.alloca_once(builder, context.get_value_type(types.float64), size=size)
+            intp = context.get_value_type(types.intp)
+            context.populate_array(ary, data=data, shape=cgutils.pack_array(builder, [intp(size)]),
+                                   strides=cgutils.pack_array(builder, [intp(8)]), itemsize=intp(8),
+                                   meminfo=None)
+            return ary._getvalue()
+
+        return arrty(n), codegen
+
+    @overload(stack_array, inline="always", prefer_literal=True)
+    def _stack_array_compiled(n: Any) -> Any:
+        # inlined in numba's IR, so that the stack memory belongs to the caller's frame
+        if not isinstance(n, types.IntegerLiteral) or n.literal_value < 1:
+            raise TypingError("stack_array(n): n must be a positive compile-time integer constant")
+
+        def impl(n: Any) -> Any:  # the same signature as the overload, annotations included
+            return _stack_f64(n)
+
+        return impl
 
     prange = numba.prange

@@ -71,7 +71,7 @@ import math
 
 import numpy as np
 
-from ._jit import inline
+from ._jit import inline, stack_array
 from .ground import firm_sum_x2, firm_wheel_load, sat
 
 #: Load model: uniform along each track (lateral transfer only).
@@ -95,6 +95,26 @@ MAX_ORDER = 32
 _BL_LENGTHS = 4.0
 #: Direction-turn split: D +- this many |u_x / w|.
 _TURN_WIDTHS = 3.0
+
+#: Nodes per block of the vectorised body-axes loop (`_block_body`): a longer rule is taken in blocks.
+_BLOCK = MAX_ORDER
+#: A block is padded to a multiple of this many nodes (zero weights), the width of the vector loop.
+_LANES = 8
+#: Scratch floats of `_moments_body`: the block's nodes and weights, and per node the force components and x.
+_SCRATCH = 5 * _BLOCK
+
+#: ln 2 in two parts (Cody and Waite): ``k * _LN2_HI`` is exact for ``|k| < 2^11``.
+_LN2_HI = 6.93145751953125e-1
+_LN2_LO = 1.42860682030941723212e-6
+_LOG2E = 1.4426950408889634
+#: exp(r) ~ sum c[i] r^i on |r| <= 1.0002 ln 2 / 2 (`exp_neg`): the degree-11 Chebyshev fit of mpmath
+#: (``chebyfit``, 40 digits), largest absolute error 3.2e-18, coefficients rounded to double; c[0] = c[1] = 1.
+_EXP_POLY = (1.0, 1.0, 0.5000000000000019, 0.1666666666666668, 0.04166666666648781, 0.008333333333319579,
+             0.001388888895239097, 0.00019841269890105706, 2.4801485400781884e-05, 2.755724085587135e-06,
+             2.7632669807530295e-07, 2.5110060804838346e-08)
+#: Above this argument ``exp_neg`` returns exp(-40) = 4.2e-18: below half an ulp of 1, so ``1 - exp_neg(z)``
+#: is exactly 1, as ``1 - exp(-z)`` is for every z above 37.5.
+_EXP_NEG_CLAMP = 40.0
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -259,6 +279,32 @@ def order_rule(order):
 # ---------------------------------------------------------------------------------------------------------------
 
 @inline
+def exp_neg(z):
+    """``exp(-z)`` for ``z >= 0`` without a library call, so that a loop over it vectorises (no SVML here).
+
+    Range reduction ``z = k ln 2 - r`` (k the nearest integer, ln 2 in two parts, ``|r| <= ln 2 / 2``),
+    the polynomial `_EXP_POLY` of degree 11 for ``exp(r)`` (absolute error 3.2e-18 on that range),
+    evaluated as ``1 + (r + r^2 t(r))`` with the tail t by Estrin's scheme (a short dependency
+    chain), and the exact scaling by ``2^-k`` (an integer power of two, converted exactly). Within
+    1 ulp of the exact value for 0 <= z <= 40 (tests: against a 50-digit reference and
+    ``math.exp``). Above 40 (``inf`` included) it returns exp(-40) = 4.2e-18, which leaves
+    ``1 - exp_neg(z)`` exactly 1, as ``1 - exp(-z)`` rounds to 1 for every z above 37.5; NaN gives NaN.
+    Not for negative z (the reduction takes k >= 0; the contact's z = |j| / K is never negative).
+    """
+    zc = z if z < _EXP_NEG_CLAMP else _EXP_NEG_CLAMP  # NaN -> the clamp here, NaN again at the end
+    k = int(zc * _LOG2E + 0.5)
+    fk = float(k)
+    r = (fk * _LN2_HI - zc) + fk * _LN2_LO  # -(z - k ln 2)
+    c = _EXP_POLY
+    r2 = r * r
+    r4 = r2 * r2
+    t = (c[2] + c[3] * r + (c[4] + c[5] * r) * r2) \
+        + ((c[6] + c[7] * r + (c[8] + c[9] * r) * r2) + (c[10] + c[11] * r) * r4) * r4
+    e = (1.0 + (r + r2 * t)) * (float(1 << (62 - k)) * 2.168404344971009e-19)  # 2^(62 - k) 2^-62, k <= 58
+    return e if z == z else z
+
+
+@inline
 def shear_displacement(mode, vt, ux, vy, w, xe, x):
     """Shear displacement (jx, jy) (m) of the belt element now at ``x``, body axes; ``inf`` for vt = 0.
 
@@ -326,35 +372,72 @@ def _next_break(cur, L, b1, b2, b3, b4, b5):
 
 
 @inline
-def _piece_body(cur, h, s, ws, xe, sg, ux, vy, w, y, ivt, iK, acc):
-    """One piece of `shear_moments` for `SHEAR_BODY` (the hot loop, written out)."""
+def _block_body(cur, h, buf, m, mp, xe, sg, ux, vy, w, y, ivt, iK, acc):
+    """One piece of `shear_moments` for `SHEAR_BODY`, ``vt != 0``, ``K > 0``, over one block of nodes.
+
+    ``buf[:mp]`` holds the block's nodes and ``buf[_BLOCK:_BLOCK + mp]`` its weights, padded with
+    zeros from ``m`` to ``mp`` (a multiple of `_LANES`). The first loop has no branch, no call and
+    no carried sum (`exp_neg`; a select where u = 0), so LLVM vectorises it; it stores the two
+    force components and x per node. The second sums the m nodes in order, as a single loop would.
+    """
     gx, gy, gz, hx, hy, hz = acc
     ux2 = ux * ux
-    for k in range(s.shape[0]):
-        x = xe - sg * (cur + h * s[k])
+    for k in range(mp):
+        x = xe - sg * (cur + h * buf[k])
         uy = vy + w * x
         un2 = ux2 + uy * uy
-        if un2 > 0.0:
-            if ivt == math.inf:  # vt = 0: fully mobilised everywhere
-                g = 1.0
-            else:
-                jr = vy + w * 0.5 * (xe + x)
-                j = (xe - x) * ivt * math.sqrt(ux2 + jr * jr)
-                if iK == math.inf:  # K = 0: Coulomb
-                    g = 1.0 if j > 0.0 else 0.0
-                else:
-                    g = 1.0 - math.exp(-j * iK)
-            q = -h * ws[k] * g / math.sqrt(un2)
-            ex = q * ux
-            ey = q * uy
-            ez = x * ey - y * ex
-            gx += ex
-            gy += ey
-            gz += ez
-            hx += x * ex
-            hy += x * ey
-            hz += x * ez
+        jr = vy + w * 0.5 * (xe + x)
+        j = (xe - x) * ivt * math.sqrt(ux2 + jr * jr)
+        g = 1.0 - exp_neg(j * iK)
+        q = -h * buf[_BLOCK + k] * g / math.sqrt(un2) if un2 > 0.0 else 0.0  # no stress where u = 0
+        buf[2 * _BLOCK + k] = q * ux
+        buf[3 * _BLOCK + k] = q * uy
+        buf[4 * _BLOCK + k] = x
+    for k in range(m):
+        x = buf[4 * _BLOCK + k]
+        ex = buf[2 * _BLOCK + k]
+        ey = buf[3 * _BLOCK + k]
+        ez = x * ey - y * ex
+        gx += ex
+        gy += ey
+        gz += ez
+        hx += x * ex
+        hy += x * ey
+        hz += x * ez
     return gx, gy, gz, hx, hy, hz
+
+
+@inline
+def _load_block(buf, s, ws, c0, m):
+    """Nodes and weights ``c0:c0+m`` of the rule into ``buf`` (see `_block_body`), padded; the padded count."""
+    mp = min(_BLOCK, (m + _LANES - 1) // _LANES * _LANES)
+    for k in range(mp):
+        inside = k < m
+        buf[k] = s[c0 + k] if inside else 0.0
+        buf[_BLOCK + k] = ws[c0 + k] if inside else 0.0
+    return mp
+
+
+@inline
+def _moments_body(L, sg, xe, ux, vy, w, y, ivt, iK, b1, b2, b3, b4, b5, s, ws):
+    """`shear_moments` for `SHEAR_BODY` with ``vt != 0`` and ``K > 0`` (the hot path), pieces of `_block_body`."""
+    acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    buf = stack_array(_SCRATCH)
+    n = s.shape[0]
+    one = n <= _BLOCK
+    mp = _load_block(buf, s, ws, 0, n) if one else 0  # a rule of one block is loaded once
+    cur = 0.0
+    while cur < L:
+        nxt = _next_break(cur, L, b1, b2, b3, b4, b5)
+        if one:
+            acc = _block_body(cur, nxt - cur, buf, n, mp, xe, sg, ux, vy, w, y, ivt, iK, acc)
+        else:
+            for c0 in range(0, n, _BLOCK):
+                m = min(_BLOCK, n - c0)
+                mb = _load_block(buf, s, ws, c0, m)
+                acc = _block_body(cur, nxt - cur, buf, m, mb, xe, sg, ux, vy, w, y, ivt, iK, acc)
+        cur = nxt
+    return acc
 
 
 @inline
@@ -426,14 +509,14 @@ def shear_moments(mode, L, vt, vx, vy, w, y, K, s, ws):
     sg, xe, ux, b1, b2, b3, b4, b5 = contact_breaks(L, vt, vx, vy, w, y, K)
     ivt = 1.0 / vt if vt != 0.0 else math.inf
     iK = 1.0 / K if K > 0.0 else math.inf
+    if mode == SHEAR_BODY and abs(ivt) < math.inf and iK < math.inf:
+        return _moments_body(L, sg, xe, ux, vy, w, y, ivt, iK, b1, b2, b3, b4, b5, s, ws)
+    # a stopped belt (full shear), Coulomb friction (K = 0) or the ground-fixed form: point by point
     acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     cur = 0.0
     while cur < L:
         nxt = _next_break(cur, L, b1, b2, b3, b4, b5)
-        if mode == SHEAR_BODY:
-            acc = _piece_body(cur, nxt - cur, s, ws, xe, sg, ux, vy, w, y, ivt, iK, acc)
-        else:
-            acc = _piece_generic(mode, cur, nxt - cur, s, ws, xe, sg, vt, ux, vy, w, y, K, acc)
+        acc = _piece_generic(mode, cur, nxt - cur, s, ws, xe, sg, vt, ux, vy, w, y, K, acc)
         cur = nxt
     return acc
 
