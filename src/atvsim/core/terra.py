@@ -96,12 +96,13 @@ _BL_LENGTHS = 4.0
 #: Direction-turn split: D +- this many |u_x / w|.
 _TURN_WIDTHS = 3.0
 
-#: Nodes per block of the vectorised body-axes loop (`_block_body`): a longer rule is taken in blocks.
-_BLOCK = MAX_ORDER
-#: A block is padded to a multiple of this many nodes (zero weights), the width of the vector loop.
+#: Nodes queued for the vectorised body-axes loop (`_moments_body`): all pieces (at most 6) of a rule of
+#: `MAX_ORDER` nodes.
+_QUEUE = 6 * MAX_ORDER
+#: The queue is padded to a multiple of this many nodes (zero weights), the width of the vector loop.
 _LANES = 8
-#: Scratch floats of `_moments_body`: the block's nodes and weights, and per node the force components and x.
-_SCRATCH = 5 * _BLOCK
+#: Scratch floats of `_moments_body`: per queued node its position and weight, force components and x.
+_SCRATCH = 5 * _QUEUE
 
 #: ln 2 in two parts (Cody and Waite): ``k * _LN2_HI`` is exact for ``|k| < 2^11``.
 _LN2_HI = 6.93145751953125e-1
@@ -372,31 +373,34 @@ def _next_break(cur, L, b1, b2, b3, b4, b5):
 
 
 @inline
-def _block_body(cur, h, buf, m, mp, xe, sg, ux, vy, w, y, ivt, iK, acc):
-    """One piece of `shear_moments` for `SHEAR_BODY`, ``vt != 0``, ``K > 0``, over one block of nodes.
+def _flush_nodes(buf, m, xe, sg, ux, vy, w, y, ivt, iK, acc):
+    """Add the ``m`` nodes queued in ``buf`` (`_moments_body`) to the six sums ``acc``, in queue order.
 
-    ``buf[:mp]`` holds the block's nodes and ``buf[_BLOCK:_BLOCK + mp]`` its weights, padded with
-    zeros from ``m`` to ``mp`` (a multiple of `_LANES`). The first loop has no branch, no call and
-    no carried sum (`exp_neg`; a select where u = 0), so LLVM vectorises it; it stores the two
-    force components and x per node. The second sums the m nodes in order, as a single loop would.
+    The first loop has no branch, no call and no carried sum (`exp_neg`; a select where u = 0),
+    over the queue padded with zeros to a multiple of `_LANES`, so LLVM vectorises it; it stores
+    the two force components per node. The second sums the m nodes in order, as a single loop would.
     """
     gx, gy, gz, hx, hy, hz = acc
+    mp = min(_QUEUE, (m + _LANES - 1) // _LANES * _LANES)
+    for k in range(m, mp):
+        buf[k] = 0.0
+        buf[_QUEUE + k] = 0.0
     ux2 = ux * ux
     for k in range(mp):
-        x = xe - sg * (cur + h * buf[k])
+        x = xe - sg * buf[k]
         uy = vy + w * x
         un2 = ux2 + uy * uy
         jr = vy + w * 0.5 * (xe + x)
         j = (xe - x) * ivt * math.sqrt(ux2 + jr * jr)
         g = 1.0 - exp_neg(j * iK)
-        q = -h * buf[_BLOCK + k] * g / math.sqrt(un2) if un2 > 0.0 else 0.0  # no stress where u = 0
-        buf[2 * _BLOCK + k] = q * ux
-        buf[3 * _BLOCK + k] = q * uy
-        buf[4 * _BLOCK + k] = x
+        q = buf[_QUEUE + k] * g / math.sqrt(un2) if un2 > 0.0 else 0.0  # no stress where u = 0
+        buf[2 * _QUEUE + k] = q * ux
+        buf[3 * _QUEUE + k] = q * uy
+        buf[4 * _QUEUE + k] = x
     for k in range(m):
-        x = buf[4 * _BLOCK + k]
-        ex = buf[2 * _BLOCK + k]
-        ey = buf[3 * _BLOCK + k]
+        x = buf[4 * _QUEUE + k]
+        ex = buf[2 * _QUEUE + k]
+        ey = buf[3 * _QUEUE + k]
         ez = x * ey - y * ex
         gx += ex
         gy += ey
@@ -408,36 +412,31 @@ def _block_body(cur, h, buf, m, mp, xe, sg, ux, vy, w, y, ivt, iK, acc):
 
 
 @inline
-def _load_block(buf, s, ws, c0, m):
-    """Nodes and weights ``c0:c0+m`` of the rule into ``buf`` (see `_block_body`), padded; the padded count."""
-    mp = min(_BLOCK, (m + _LANES - 1) // _LANES * _LANES)
-    for k in range(mp):
-        inside = k < m
-        buf[k] = s[c0 + k] if inside else 0.0
-        buf[_BLOCK + k] = ws[c0 + k] if inside else 0.0
-    return mp
-
-
-@inline
 def _moments_body(L, sg, xe, ux, vy, w, y, ivt, iK, b1, b2, b3, b4, b5, s, ws):
-    """`shear_moments` for `SHEAR_BODY` with ``vt != 0`` and ``K > 0`` (the hot path), pieces of `_block_body`."""
+    """`shear_moments` for `SHEAR_BODY` with ``vt != 0`` and ``K > 0`` (the hot path).
+
+    The nodes of all pieces are queued (distance from the entry ``cur + h s_k`` and weight
+    ``-h w_k``) and evaluated together by `_flush_nodes`, in blocks of the vector width
+    without a padded block per piece; a queue of `_QUEUE` nodes holds every piece of a rule
+    of up to `MAX_ORDER` nodes (longer rules flush when it is full).
+    """
     acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     buf = stack_array(_SCRATCH)
     n = s.shape[0]
-    one = n <= _BLOCK
-    mp = _load_block(buf, s, ws, 0, n) if one else 0  # a rule of one block is loaded once
+    m = 0
     cur = 0.0
     while cur < L:
         nxt = _next_break(cur, L, b1, b2, b3, b4, b5)
-        if one:
-            acc = _block_body(cur, nxt - cur, buf, n, mp, xe, sg, ux, vy, w, y, ivt, iK, acc)
-        else:
-            for c0 in range(0, n, _BLOCK):
-                m = min(_BLOCK, n - c0)
-                mb = _load_block(buf, s, ws, c0, m)
-                acc = _block_body(cur, nxt - cur, buf, m, mb, xe, sg, ux, vy, w, y, ivt, iK, acc)
+        h = nxt - cur
+        for k in range(n):
+            if m == _QUEUE:
+                acc = _flush_nodes(buf, m, xe, sg, ux, vy, w, y, ivt, iK, acc)
+                m = 0
+            buf[m] = cur + h * s[k]
+            buf[_QUEUE + m] = -h * ws[k]
+            m += 1
         cur = nxt
-    return acc
+    return _flush_nodes(buf, m, xe, sg, ux, vy, w, y, ivt, iK, acc)
 
 
 @inline
