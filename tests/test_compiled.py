@@ -374,3 +374,31 @@ def test_compile_notice_once_on_a_cache_miss_and_silent_on_a_hit(tmp_path):
     warm = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
     assert warm.returncode == 0 and warm.stdout == cold.stdout
     assert head not in warm.stderr, warm.stderr
+
+
+def test_stack_array_is_scratch_of_a_constant_size_and_rejects_a_variable_one():
+    numba = pytest.importorskip("numba")
+    from atvsim.core._jit import DISABLED, stack_array
+
+    if DISABLED:
+        pytest.skip("ATVSIM_DISABLE_JIT is set")
+
+    @numba.njit
+    def squares(m):
+        buf = stack_array(40)
+        for i in range(m):
+            buf[i] = i * i
+        t = 0.0
+        for i in range(m):
+            t += buf[i]
+        return t, buf.shape[0]
+
+    assert squares(40) == (sum(i * i for i in range(40)), 40)
+    assert stack_array(7).shape == (7,)  # from Python: np.empty
+
+    @numba.njit
+    def variable(m):
+        return stack_array(m)[0]
+
+    with pytest.raises(numba.core.errors.TypingError, match="compile-time integer constant"):
+        variable(3)

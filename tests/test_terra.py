@@ -18,6 +18,7 @@ from atvsim import ConfigError, preset
 from atvsim.analysis.drawbar import COLUMNS, PAPER_MODEL_TRACK_WIDTH, drawbar_curve, parse_slips
 from atvsim.core import ground as cg
 from atvsim.core import terra as ct
+from atvsim.core._jit import jit
 from atvsim.model.soil import PARAMETERS, Soil, list_soils, load_soil
 
 M, GRAV, L, B, BW, NW = 75.0, 9.81, 0.5, 0.45, 0.1, 5.0  # the paper's unit, 0.1 m track width (assumed)
@@ -607,3 +608,112 @@ def test_core_dissipation_closes_the_power_balance(pressure):
                                            vt, vx, vy, w, side, Mx, My, *S12)
             assert d >= 0.0
             assert vt * fx == pytest.approx(d + fx * vx + fy * vy + w * mz, rel=1e-9, abs=1e-9)
+
+
+# ------------------------------------------------------------------------------------------ the vectorised shear loop
+def exp_neg_grid():
+    rng = np.random.default_rng(11)
+    ln2 = math.log(2.0)
+    edges = [k * ln2 + d for k in range(58) for d in (-0.5 * ln2, -1e-12, 0.0, 1e-12, 0.5 * ln2) if k * ln2 + d >= 0]
+    return np.concatenate([rng.uniform(0.0, 1.0, 3000), rng.uniform(0.0, 40.0, 3000), 10.0 ** rng.uniform(-300, 0, 500),
+                           np.array(edges), [0.0, 5e-324, 1e-300, 40.0]])
+
+
+def test_exp_neg_is_within_one_ulp_of_a_50_digit_reference_and_of_math_exp():
+    """`exp_neg` (range reduction and a polynomial, no library call) against exact decimal arithmetic."""
+    from decimal import Decimal, localcontext
+
+    zs = exp_neg_grid()
+    got = np.array([ct.exp_neg(float(z)) for z in zs])
+    with localcontext() as ctx:
+        ctx.prec = 50
+        ulps = [abs(Decimal(float(g)) - (-Decimal(float(z))).exp()) / Decimal(math.ulp(math.exp(-z)))
+                for g, z in zip(got, zs)]
+    assert float(max(ulps)) <= 1.0  # measured 0.95 ulp
+    ref = np.exp(-zs)
+    assert np.max(np.abs(got - ref) / ref) < 3.4e-16  # math.exp is itself within 0.5 ulp
+    assert ct.exp_neg(0.0) == 1.0 and ct.exp_neg(-0.0) == 1.0
+
+
+def test_exp_neg_clamp_leaves_the_mobilised_fraction_exact_and_nan_propagates():
+    big = [37.5, 38.0, 40.0, 41.0, 100.0, 745.0, 1e300, math.inf]
+    for z in big:
+        assert 1.0 - math.exp(-z) == 1.0 and 1.0 - ct.exp_neg(z) == 1.0, z
+    assert ct.exp_neg(50.0) == ct.exp_neg(40.0) == pytest.approx(math.exp(-40.0), rel=1e-15)
+    assert math.isnan(ct.exp_neg(math.nan))
+    zs = exp_neg_grid()
+    g = np.array([1.0 - ct.exp_neg(float(z)) for z in zs])
+    assert np.max(np.abs(g - (1.0 - np.exp(-zs)))) <= 2.0 ** -53  # the mobilised fraction 1 - exp(-|j|/K)
+
+
+def test_exp_neg_compiled_in_a_vectorised_loop_equals_python_bit_for_bit():
+    numba = pytest.importorskip("numba")
+    from atvsim.core._jit import DISABLED
+
+    if DISABLED:
+        pytest.skip("ATVSIM_DISABLE_JIT is set")
+
+    @numba.njit
+    def many(z, out):
+        for i in range(z.shape[0]):
+            out[i] = ct.exp_neg(z[i])
+
+    zs = np.concatenate([exp_neg_grid(), [math.inf, math.nan, 1e300]])
+    out = np.empty_like(zs)
+    many(zs, out)
+    ref = np.array([ct.exp_neg(float(z)) for z in zs])
+    assert np.array_equal(out, ref, equal_nan=True)
+
+
+@jit
+def body_moments(states, s, ws, out):
+    """`ct.shear_moments` (body axes) compiled, at each row (vt, vx, vy, w, y, K) of ``states``."""
+    for k in range(states.shape[0]):
+        vt, vx, vy, w, y, K = states[k]
+        out[k] = ct.shear_moments(ct.SHEAR_BODY, L, vt, vx, vy, w, y, K, s, ws)
+
+
+def scalar_shear_moments(L_, vt, vx, vy, w, y, K, s, ws):
+    """The body-axes contact integrals as one scalar loop per piece with math.exp (the implementation before the
+    vectorised one, kept here as the reference); vt != 0, K > 0."""
+    sg, xe, ux, *breaks = ct.contact_breaks(L_, vt, vx, vy, w, y, K)
+    ivt, iK = 1.0 / vt, 1.0 / K
+    acc = np.zeros(6)
+    cur = 0.0
+    while cur < L_:
+        nxt = ct._next_break(cur, L_, *breaks)
+        h = nxt - cur
+        for k in range(s.shape[0]):
+            x = xe - sg * (cur + h * s[k])
+            uy = vy + w * x
+            un2 = ux * ux + uy * uy
+            if un2 > 0.0:
+                jr = vy + w * 0.5 * (xe + x)
+                j = (xe - x) * ivt * math.sqrt(ux * ux + jr * jr)
+                q = -h * ws[k] * (1.0 - math.exp(-j * iK)) / math.sqrt(un2)
+                ex, ey = q * ux, q * uy
+                ez = x * ey - y * ex
+                acc += (ex, ey, ez, x * ex, x * ey, x * ez)
+        cur = nxt
+    return acc
+
+
+@pytest.mark.parametrize("order", [2, 5, 12, 17, 32, 64])
+def test_vectorised_shear_moments_equal_the_scalar_loop(order):
+    """Compiled and plain Python, every order (one block of nodes, a partly filled last block, a full queue)."""
+    s, ws = rule(order)
+    rng = np.random.default_rng(order)
+    states = []
+    for K, vt, vx, vy, w, side in atv_states(n=40, seed=order):
+        states.append((vt, vx, vy, w, side * B / 2, K))
+    states += [(1.0, 1.0, 0.0, 0.0, B / 2, 0.02), (-0.7, 0.5, 0.1, -0.4, -B / 2, 0.01),
+               (1.0 + 0.3 * B / 2, 1.0, -0.1 * rng.uniform(), 0.3, -B / 2, 0.025)]  # u_x = 0: u = 0 at x = D
+    states = np.array(states)
+    out = np.empty((len(states), 6))
+    body_moments(states, s, ws, out)
+    scale = np.array([L, L, L * L, L * L, L * L, L ** 3])
+    for k, st in enumerate(states):
+        ref = scalar_shear_moments(L, *st, s, ws)
+        py = np.array(ct.shear_moments(ct.SHEAR_BODY, L, *st, s, ws))
+        assert np.abs(out[k] - ref).max() < 2e-15 * scale.max(), (st, out[k] - ref)
+        assert np.abs(py - ref).max() < 2e-15 * scale.max(), (st, py - ref)
