@@ -7,7 +7,8 @@ the core's sources. The first compilation in a process writes one line to
 stderr (`COMPILE_NOTICE`); a run from a filled cache is silent.
 ``inline`` marks helpers that are plain Python functions when called from
 Python (broadcasting over numpy arrays) and compiled inline when called from
-compiled code (numba's ``register_jitable``).
+compiled code (numba's ``register_jitable``). ``stack_array`` gives compiled code scratch
+space on the stack (a constant size; from Python, ``np.empty``).
 """
 
 from __future__ import annotations
