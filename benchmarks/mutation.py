@@ -250,6 +250,9 @@ MUTATIONS: list[Mutation] = [
       _t("test_compiled.py", "test_dense_output_between_steps_converges_at_the_methods_order")
       + ev("test_lift_off_time", "ros4-between-outputs"), F_INTEG, jit=True,
       why="a wrong weight of ros4's stage-based dense output"),
+    M("I4c", "core", "core/steppers.py", "        if xe0[i] != xe1[i]:", "        if False and xe0[i] != xe1[i]:",
+      _t("test_compiled.py", "test_jacobian_skips_df_dt_only_where_the_right_hand_side_does_not_move"), F_INTEG,
+      why="df/dt skipped while a prescribed alpha still moves"),
     M("I5", "core", "core/steppers.py", "if mode == S.MODE_PRESCRIBED and (jj == S.ALPHA or jj == S.DALPHA):",
       "if mode == S.MODE_MOMENT and (jj == S.ALPHA or jj == S.DALPHA):", ORDERS, F_INTEG, jit=True,
       why="ros4's Jacobian misses the alpha columns in moment mode"),

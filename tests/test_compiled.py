@@ -462,3 +462,33 @@ def test_stack_array_is_scratch_of_a_constant_size_and_rejects_a_variable_one():
 
     with pytest.raises(numba.core.errors.TypingError, match="compile-time integer constant"):
         variable(3)
+
+
+def test_jacobian_skips_df_dt_only_where_the_right_hand_side_does_not_move():
+    """`steppers.same_inputs` lets the Jacobian set df/dt = 0 without an evaluation. Where it says so,
+    the two evaluations it replaces are equal bit for bit (checked here with the full right-hand side);
+    during a ramp, with a sine, or with steering states (hydraulic) it must not say so."""
+    from atvsim import Cylinders, HydraulicSteer
+    from atvsim.core import steppers as st
+
+    def rhs(m, t, x):
+        n = x.shape[0]
+        xe, u, z, dx = np.empty(n), np.empty(S.N_INPUT), np.empty(S.N_UNKNOWN), np.empty(n)
+        C.eval_rhs(m.params, m.controls, t, x, xe, u, z, dx)
+        return dx
+
+    ramp = Model(VEH, FIRM, SpeedHold(speed=1.0), PrescribedSteer(alpha=Ramp(start=0.2, stop=0.6, duration=4.0)))
+    sine = Model(VEH, FIRM, SpeedHold(speed=1.0), PrescribedSteer(alpha=Sine(amplitude=0.2, period=4.0)))
+    hyd = Model(VEH, FIRM, SpeedHold(speed=1.0),
+                HydraulicSteer(cylinders=Cylinders.preset("bv206-class"), opening=0.0))
+    cases = [(ramp, 6.0, True), (ramp, 2.0, False), (sine, 6.0, False), (hyd, 6.0, False)]
+    for m, t, expect in cases:
+        x = m.initial_state({"v1x": 1.0, "v1y": 0.05, "w1": 0.3})
+        n = x.shape[0]
+        dt = 1e-7 * max(1.0, t)
+        got = st.same_inputs(m.params, m.controls, t, t + dt, math.inf, x, np.empty(n), np.empty(n))
+        assert got is expect, (m.steer, t)
+        same = np.array_equal(rhs(m, t, x), rhs(m, t + dt, x))
+        assert same or not got  # never claimed where the evaluations differ
+        if m is ramp:
+            assert same is expect  # and, for the ramp, claimed exactly where they are equal

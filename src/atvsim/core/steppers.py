@@ -55,7 +55,7 @@ from . import controls as C
 from . import params as P
 from . import runinfo as R
 from . import state as S
-from ._jit import borrow, inline, jit
+from ._jit import borrow, inline, jit, stack_array
 from .linalg import lu_factor, lu_solve
 
 #: Order of each method's error estimate (the exponent of the step-size controller).
@@ -68,6 +68,9 @@ ORDER_ROS4 = 4.0
 JAC_AGE = 4
 #: The same for the Rosenbrock 4(3) method (not a W-method: a stale Jacobian costs accuracy).
 JAC_AGE_ROS4 = 1
+
+#: Length of the input vector (a module constant: the size of a stack scratch array).
+_N_IN = S.N_INPUT
 
 #: Rows of ``dense`` (polynomial coefficients up to s**4).
 DENSE_ROWS = 5
@@ -276,6 +279,41 @@ def step_dopri5(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, at
     return R.FAIL_NONE, error_norm(yt, x, xn, rtol, atol)
 
 
+@inline
+def same_inputs(p, c, t0, t1, t_stop, x, xe0, xe1):
+    """True if the right-hand side at ``(t1, x)`` is the one at ``(t0, x)``: the same inputs, bit for bit.
+
+    Time enters `atvsim.core.controls.full_rhs` only through the effective
+    state (a prescribed alpha), the inputs and the speed-error rate (the
+    profiles), and the steering's own state rates; with no steering states, equal
+    effective states, inputs and rates at the two times make the two evaluations
+    equal. The profiles are then held (a ramp after its end, constant
+    thrusts...), and df/dt is exactly 0 without a third evaluation. ``xe0``,
+    ``xe1`` are scratch of the state's size.
+    """
+    if c[C.STEER_STATES] >= 0.0:
+        return False
+    u0 = stack_array(_N_IN)
+    u1 = stack_array(_N_IN)
+    for i in range(_N_IN):
+        u0[i] = 0.0
+        u1[i] = 0.0
+    ta, tb = stage_time(t0, t_stop), stage_time(t1, t_stop)
+    C.effective_state(c, ta, x, xe0)
+    r0 = C.inputs(p, c, ta, xe0, u0)
+    C.effective_state(c, tb, x, xe1)
+    r1 = C.inputs(p, c, tb, xe1, u1)
+    if r0 != r1:
+        return False
+    for i in range(x.shape[0]):
+        if xe0[i] != xe1[i]:
+            return False
+    for i in range(_N_IN):
+        if u0[i] != u1[i]:
+            return False
+    return True
+
+
 @jit
 def jacobian(p, c, t, t_stop, x, f0, wk, info):
     """Finite-difference Jacobian ``wk.J`` and df/dt ``wk.Tv`` at ``(t, x)``; returns a FAIL_* code.
@@ -317,6 +355,10 @@ def jacobian(p, c, t, t_stop, x, f0, wk, info):
     dt_ = 1e-7 * max(1.0, abs(t))
     if t + dt_ >= t_stop:
         dt_ = 0.5 * (t_stop - t)
+    if same_inputs(p, c, t, t + dt_, t_stop, x, yt, fx):
+        for i in range(n):
+            Tv[i] = 0.0  # f(t + dt, x) would equal f(t, x) bit for bit: the quotient is exactly 0
+        return R.FAIL_NONE
     fail = evaluate(p, c, t + dt_, t_stop, x, xe, u, z, fx, ws, info)
     for i in range(n):
         Tv[i] = (fx[i] - f0[i]) / dt_
