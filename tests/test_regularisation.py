@@ -146,3 +146,24 @@ def test_an_explicit_fixed_step_above_the_band_stability_limit_is_refused(lift):
     res = short.run(method="rk4", step=0.9 * limit)
     n = res.time.size
     assert np.max(np.abs(np.asarray(res["v1y_m_s"]) - np.asarray(ref["v1y_m_s"])[:n])) < 1e-6
+
+
+def test_loose_tolerances_resolve_the_band_instead_of_stalling():
+    """The compiled methods cap the error scale of the velocity states at 0.1 eps (and of the yaw and
+    articulation rates at 0.1 eps / (L/2)): a looser scale let a stuck road wheel's sliding speed
+    v_y + w x_k wander across the band's edges, and ros4 fell into cycles of rejected steps (measured on
+    this 20 s run before the cap: 28,345 steps at rtol 1e-4, against 1,002 with rows every 0.05 s).
+    With the cap the run takes a few hundred steps at rtol 1e-4 and 1e-3, its error follows the
+    tolerance (against ros4 at rtol 1e-11), and at rtol 1e-6 the cap is not active."""
+    import numpy as np
+
+    from atvsim import Model, PrescribedSteer, Ramp, SpeedHold, simulate
+
+    m = Model(VEH, FirmGround(), SpeedHold(speed=1.0),
+              PrescribedSteer(alpha=Ramp(start=math.pi / 12, stop=math.pi / 4, duration=10.0)), events=())
+    ref = simulate(m, 20.0, dt=0.5, method="ros4", rtol=1e-11, atol=1e-13)
+    for rtol, bound in ((1e-3, 5e-3), (1e-4, 5e-4)):
+        res = simulate(m, 20.0, dt=0.5, method="ros4", rtol=rtol, atol=rtol * 1e-2)
+        assert res.nfev < 3000, (rtol, res.nfev)  # 28,345 steps (278,833 evaluations) without the cap
+        err = np.max(np.hypot(np.asarray(res["x1_m"]) - ref["x1_m"], np.asarray(res["y1_m"]) - ref["y1_m"]))
+        assert err < bound, (rtol, err)

@@ -72,6 +72,10 @@ JAC_AGE_ROS4 = 1
 #: Length of the input vector (a module constant: the size of a stack scratch array).
 _N_IN = S.N_INPUT
 
+#: Largest error scale of the velocity states, as a fraction of the friction band (`error_norm`).
+#: Measured (docs/performance.md): halving it moves the Fig. 7 end point at rtol 1e-3 by 8.1e-6 m (1.6e-6).
+BAND_SHARE = 0.1
+
 #: Rows of ``dense`` (polynomial coefficients up to s**4).
 DENSE_ROWS = 5
 
@@ -166,12 +170,33 @@ def evaluate(p, c, t, t_stop, x, xe, u, z, dx, ws, info):
 
 
 @inline
-def error_norm(e, y0, y1, rtol, atol):
-    """RMS of ``e`` scaled by ``atol + rtol max(|y0|, |y1|)``."""
+def error_norm(p, e, y0, y1, rtol, atol):
+    """RMS of ``e`` scaled by ``atol + rtol max(|y0|, |y1|)``, the velocities' scale capped by the band.
+
+    On the regularised Coulomb laws (firm and soft ground, ``p[EPS] > 0``) a
+    road wheel's lateral force switches over a sliding speed of ``eps``, and in
+    a turn one wheel per track sticks inside that band (docs/theory.md). An
+    error scale of the velocities above the band lets that wheel's sliding
+    speed ``v_y + w x_k`` wander across the band's edges, and ros4 then falls
+    into cycles of rejected steps (rtol 1e-4 on the 2e-5 m/s band: 110,179
+    steps for the 50 s Fig. 7 run, 244 with the cap). So the scale of v1x and
+    v1y is at most ``BAND_SHARE eps`` (m/s) and that of the yaw and
+    articulation rates at most ``BAND_SHARE eps / (L / 2)`` (rad/s; ``L`` the
+    longer contact, so that a wheel at its end moves by the same). Tighter
+    tolerances (rtol <= 2e-6 at 1 m/s on the default band) leave it inactive.
+    On soil (smooth shear) there is no cap.
+    """
     n = e.shape[0]
+    coulomb = p[P.TERRAIN_KIND] == P.TERRAIN_FIRM or p[P.TERRAIN_KIND] == P.TERRAIN_SOFT
+    vcap = BAND_SHARE * p[P.EPS] if (coulomb and p[P.EPS] > 0.0) else math.inf
+    wcap = vcap / (0.5 * max(p[P.L1], p[P.UNIT_STRIDE + P.L1]))
     acc = 0.0
     for i in range(n):
         sc = atol + rtol * max(abs(y0[i]), abs(y1[i]))
+        if i == S.V1X or i == S.V1Y:
+            sc = min(sc, vcap)
+        elif i == S.W1 or i == S.DALPHA:
+            sc = min(sc, wcap)
         acc += (e[i] / sc) ** 2
     return math.sqrt(acc / n)
 
@@ -276,7 +301,7 @@ def step_dopri5(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, at
         return R.FAIL_NONE, 0.0
     for i in range(n):
         yt[i] = h * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f1[i])
-    return R.FAIL_NONE, error_norm(yt, x, xn, rtol, atol)
+    return R.FAIL_NONE, error_norm(p, yt, x, xn, rtol, atol)
 
 
 @inline
@@ -449,7 +474,7 @@ def step_ros23(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, ato
     lu_solve(W, 0, piv, 0, k3, n)
     for i in range(n):
         yt[i] = h / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i])
-    return R.FAIL_NONE, error_norm(yt, x, xn, rtol, atol)
+    return R.FAIL_NONE, error_norm(p, yt, x, xn, rtol, atol)
 
 
 @inline
@@ -506,4 +531,4 @@ def step_ros4(p, c, t, h, tn, t_stop, x, f0, xn, f1, dense, wk, info, rtol, atol
         return R.FAIL_NONE, 0.0
     for i in range(n):
         yt[i] = G4_E1 * g1[i] + G4_E2 * g2[i] + G4_E3 * g3[i] + G4_E4 * g4[i]
-    return R.FAIL_NONE, error_norm(yt, x, xn, rtol, atol)
+    return R.FAIL_NONE, error_norm(p, yt, x, xn, rtol, atol)

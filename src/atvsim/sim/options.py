@@ -52,7 +52,7 @@ class Method:
 #: Integration methods by name.
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("ros4", "compiled", 4, True, ci.METHOD_ROS4,
-           "A-stable Rosenbrock 4(3) (Shampine 1982) with a stage-based dense output; friction stiffness sets no step limit; on the default friction band keep rtol <= 3e-5 (looser: ros23)"),
+           "A-stable Rosenbrock 4(3) (Shampine 1982) with a stage-based dense output; friction stiffness sets no step limit"),
     Method("ros23", "compiled", 2, True, ci.METHOD_ROS23,
            "L-stable Rosenbrock 2(3) W-method (Shampine & Reichelt 1997), reuses its Jacobian"),
     Method("dopri5", "compiled", 5, True, ci.METHOD_DOPRI5,
