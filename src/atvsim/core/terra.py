@@ -373,6 +373,14 @@ def _next_break(cur, L, b1, b2, b3, b4, b5):
 
 
 @inline
+def _add_node(acc, x, y, ex, ey):
+    """``acc`` (Gx, Gy, Gz, Hx, Hy, Hz) plus one node's weighted stress (ex, ey) at (x, y), in that order."""
+    gx, gy, gz, hx, hy, hz = acc
+    ez = x * ey - y * ex
+    return gx + ex, gy + ey, gz + ez, hx + x * ex, hy + x * ey, hz + x * ez
+
+
+@inline
 def _flush_nodes(buf, m, xe, sg, ux, vy, w, y, ivt, iK, acc):
     """Add the ``m`` nodes queued in ``buf`` (`_moments_body`) to the six sums ``acc``, in queue order.
 
@@ -380,7 +388,6 @@ def _flush_nodes(buf, m, xe, sg, ux, vy, w, y, ivt, iK, acc):
     over the queue padded with zeros to a multiple of `_LANES`, so LLVM vectorises it; it stores
     the two force components per node. The second sums the m nodes in order, as a single loop would.
     """
-    gx, gy, gz, hx, hy, hz = acc
     mp = min(_QUEUE, (m + _LANES - 1) // _LANES * _LANES)
     for k in range(m, mp):
         buf[k] = 0.0
@@ -398,17 +405,8 @@ def _flush_nodes(buf, m, xe, sg, ux, vy, w, y, ivt, iK, acc):
         buf[3 * _QUEUE + k] = q * uy
         buf[4 * _QUEUE + k] = x
     for k in range(m):
-        x = buf[4 * _QUEUE + k]
-        ex = buf[2 * _QUEUE + k]
-        ey = buf[3 * _QUEUE + k]
-        ez = x * ey - y * ex
-        gx += ex
-        gy += ey
-        gz += ez
-        hx += x * ex
-        hy += x * ey
-        hz += x * ez
-    return gx, gy, gz, hx, hy, hz
+        acc = _add_node(acc, buf[4 * _QUEUE + k], y, buf[2 * _QUEUE + k], buf[3 * _QUEUE + k])
+    return acc
 
 
 @inline
@@ -442,21 +440,12 @@ def _moments_body(L, sg, xe, ux, vy, w, y, ivt, iK, b1, b2, b3, b4, b5, s, ws):
 @inline
 def _piece_generic(mode, cur, h, s, ws, xe, sg, vt, ux, vy, w, y, K, acc):
     """One piece of `shear_moments` through `shear_point` (any shear mode)."""
-    gx, gy, gz, hx, hy, hz = acc
     for k in range(s.shape[0]):
         x = xe - sg * (cur + h * s[k])
         ex, ey = shear_point(mode, vt, ux, vy, w, y, xe, x, K)
         q = h * ws[k]
-        ex *= q
-        ey *= q
-        ez = x * ey - y * ex
-        gx += ex
-        gy += ey
-        gz += ez
-        hx += x * ex
-        hy += x * ey
-        hz += x * ez
-    return gx, gy, gz, hx, hy, hz
+        acc = _add_node(acc, x, y, ex * q, ey * q)
+    return acc
 
 
 @inline
