@@ -403,37 +403,74 @@ for method in (name for name, info in METHODS.items() if info.backend == "compil
     cp.run(m.params, m.controls, m.initial_state(), 0.5, np.array([0.5]), np.zeros(0), method, 1e-6, 1e-8,
            1e-3 if method == "rk4" else 0.0, 1e300, 10**6)
 simulate_batch(m, 0.5, vary={"vehicle.m1": [veh.m1]}, method="ros4")
-fns = [ci.integrate_rk4, ci.integrate_dopri5, ci.integrate_ros23, ci.integrate_ros4, ci.integrate_batch_ros4]
+fns = [ci.integrate_rk4, ci.integrate_dopri5, ci.integrate_ros23, ci.integrate_ros4]
 print(sum(len(f.stats.cache_misses) for f in fns), sum(len(f.stats.cache_hits) for f in fns))
 """
     exec(code, {})  # here first: fills the cache if this session has not yet
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.split() == ["0", "5"], r.stdout + r.stderr  # no miss, five entry points loaded
+    assert r.stdout.split() == ["0", "4"], r.stdout + r.stderr  # no miss, four entry points loaded (the batch
+    # runs ros4's single-run entry point on threads)
     assert "Cannot cache" not in r.stderr, r.stderr
 
 
-def test_compile_notice_once_on_a_cache_miss_and_silent_on_a_hit(tmp_path):
-    """The one-line compile notice on stderr: written when a core function is compiled (an empty
-    numba cache), once per process however many functions compile, and not when it is loaded from
-    the cache. (A small core function, compiled for two signatures, so the child's compile takes a
-    second or two.)"""
-    from atvsim.core._jit import COMPILE_NOTICE
+def test_compile_progress_lines_on_a_cache_miss_and_silent_on_a_hit(tmp_path):
+    """The progress lines on stderr: an entry point that compiles (an empty cache folder) says so
+    when it starts, naming itself and the folder, and when it is done, with its time; a run that
+    loads it from the cache prints nothing. (A small core function, compiled for two signatures:
+    two entry-point compilations, so two pairs of lines.)"""
+    from atvsim.core._cache import COMPILE_DONE, COMPILE_NOTICE
 
     code = ("import numpy as np\nfrom atvsim.core import outputs as co\n"
             "row = np.zeros(7)\nco._unit_outputs(row, 0, 1.0, 0.1, 0.2, 0.0, 0.0, 3.0, 4.0, 0.5)\n"
             "co._unit_outputs(np.zeros(9), 1, 1, 0.1, 0.2, 0.0, 0.0, 3.0, 4.0, 0.5)\nprint(row[0], row[1])\n")
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    env = dict(os.environ, ATVSIM_CACHE_DIR=str(tmp_path))
     env.pop("ATVSIM_DISABLE_JIT", None)
-    head = COMPILE_NOTICE.split("{")[0]
+    start = COMPILE_NOTICE.format(name="outputs._unit_outputs", folder=tmp_path)
+    done = COMPILE_DONE.split("{seconds")[0].format(name="outputs._unit_outputs")
     cold = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
     assert cold.returncode == 0, cold.stderr
     assert cold.stdout.split() == ["3.0", "4.0"]
-    notices = [ln for ln in cold.stderr.splitlines() if ln.startswith(head)]
-    assert len(notices) == 1 and str(tmp_path) in notices[0], cold.stderr
+    lines = cold.stderr.splitlines()
+    assert lines.count(start) == 2, cold.stderr
+    ends = [ln for ln in lines if ln.startswith(done)]
+    assert len(ends) == 2 and all(float(ln[len(done):].split()[0]) > 0 for ln in ends), cold.stderr
+    assert any(f.suffix == ".nbi" for f in tmp_path.iterdir())  # cached in the folder named
     warm = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
     assert warm.returncode == 0 and warm.stdout == cold.stdout
-    assert head not in warm.stderr, warm.stderr
+    assert "atvsim: compil" not in warm.stderr, warm.stderr
+
+
+def test_other_numba_code_compiles_after_importing_atvsim():
+    """The compile listener of atvsim ignores functions it does not own, including those numba
+    makes without a module (a jitclass property's getter has ``__module__`` None); it used to raise
+    AttributeError there, breaking numba code such as numbalsoda's in the same process."""
+    code = """
+import atvsim
+import numba
+from numba.experimental import jitclass
+
+@jitclass([("a", numba.float64)])
+class Box:
+    def __init__(self, a):
+        self.a = a
+
+    @property
+    def twice(self):
+        return 2.0 * self.a
+
+@numba.njit
+def use(b):
+    return b.twice
+
+print(use(Box(1.5)))
+"""
+    env = dict(os.environ)
+    env.pop("ATVSIM_DISABLE_JIT", None)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "3.0"
+    assert "atvsim: compil" not in r.stderr  # none of atvsim's own entry points compiled for it
 
 
 def test_stack_array_is_scratch_of_a_constant_size_and_rejects_a_variable_one():

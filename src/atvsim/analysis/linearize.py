@@ -44,6 +44,7 @@ from .. import _validate as v
 from ..core import dynamics as cd
 from ..core import params as P
 from ..core import state as S
+from ..core._jit import as_readonly, as_writable
 from ..core.linear import closed_loop_rhs
 from ..errors import ConfigError
 from ..model.drivers import PowerDrive, PrescribedSteer, SpeedHold, SteerMoment, SteerServo, ThrustDrive
@@ -82,9 +83,10 @@ _STATES_TURN = ("alpha", "v1x", "v1y", "w1", "alpha_rate")
 
 
 def _f(p: np.ndarray, x: np.ndarray, u: np.ndarray, mode: int) -> np.ndarray:
-    dx = np.zeros(S.N_STATE, dtype=x.dtype)
-    z = np.zeros(S.N_UNKNOWN, dtype=x.dtype)
-    if not cd.rhs(p, x, u, mode, dx, z):
+    dt = np.result_type(x.dtype, u.dtype)  # one element type for all (the types compiled ahead of use)
+    dx = np.zeros(S.N_STATE, dtype=dt)
+    z = np.zeros(S.N_UNKNOWN, dtype=dt)
+    if not cd.rhs(as_readonly(p), as_writable(x, dt), as_writable(u, dt), int(mode), dx, z):
         raise ConfigError("operating point: the dynamics' linear system is singular there")
     return dx
 
@@ -336,7 +338,8 @@ def _rhs(p: np.ndarray, c: np.ndarray, x: np.ndarray, alpha_acc: Any) -> np.ndar
     n = x.shape[0]
     dt = np.result_type(x.dtype, np.asarray(alpha_acc).dtype)
     xe, u, z, dx = np.zeros(n, dt), np.zeros(S.N_INPUT, dt), np.zeros(S.N_UNKNOWN, dt), np.zeros(n, dt)
-    if not closed_loop_rhs(p, c, 0.0, x.astype(dt), alpha_acc, xe, u, z, dx):
+    if not closed_loop_rhs(as_readonly(p), as_readonly(c), 0.0, as_writable(x, dt), dt.type(alpha_acc), xe, u, z,
+                           dx):
         raise ConfigError("operating point: the dynamics' linear system is singular there")
     return dx
 

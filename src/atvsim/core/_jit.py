@@ -1,10 +1,13 @@
 """numba decorators, with a switch to run the core as plain Python.
 
 Set ``ATVSIM_DISABLE_JIT=1`` to run everything uncompiled (debugging, coverage).
-Compiled functions are cached on disk (``cache=True``) under
-``$NUMBA_CACHE_DIR`` or ``~/.cache/atvsim``, in a folder named after a hash of
-the core's sources. The first compilation in a process writes one line to
-stderr (`COMPILE_NOTICE`); a run from a filled cache is silent.
+Compiled functions are cached on disk (``cache=True``) in the folder that
+`atvsim.core._cache` chooses: by default the installed package's own
+``core/_compiled``, filled when the package is built
+(`atvsim.core.precompile`), so nothing compiles in front of a user. An entry
+point that must compile at run time (a cache built for another CPU or numba, a
+signature the build did not cover) writes a progress line to stderr naming it
+and how long it took (`COMPILE_NOTICE`).
 ``inline`` marks helpers that are plain Python functions when called from
 Python (broadcasting over numpy arrays) and compiled inline when called from
 compiled code (numba's ``register_jitable``). ``stack_array`` gives compiled code scratch
@@ -21,6 +24,32 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 DISABLED = os.environ.get("ATVSIM_DISABLE_JIT", "") not in ("", "0")
 
+
+def as_readonly(a: Any, dtype: Any = None) -> Any:
+    """``a`` as a C-contiguous array typed read-only (float64 unless ``dtype``; a view, no copy where it can).
+
+    Each compiled entry point is compiled, and shipped (`atvsim.core.precompile`), for one type
+    of each argument; numba types a read-only array apart from a writable one and a contiguous
+    one apart from a strided one. Python callers pass the parameter, control and breakpoint
+    arrays through this, and the arrays the core writes or reads per call through `as_writable`.
+    """
+    import numpy
+
+    a = numpy.ascontiguousarray(a, dtype=numpy.float64 if dtype is None else dtype)
+    if a.flags.writeable:
+        a = a.view()
+        a.flags.writeable = False
+    return a
+
+
+def as_writable(a: Any, dtype: Any = None) -> Any:
+    """``a`` as a writable C-contiguous array (float64 unless ``dtype``; a copy only where it is not one)."""
+    import numpy
+
+    a = numpy.ascontiguousarray(a, dtype=numpy.float64 if dtype is None else dtype)
+    return a if a.flags.writeable else a.copy()
+
+
 if DISABLED:  # pragma: no cover - exercised by setting the variable
     import cmath
     import math
@@ -36,9 +65,6 @@ if DISABLED:  # pragma: no cover - exercised by setting the variable
         """sin of a float or a complex number (see `cos`)."""
         return cmath.sin(x) if isinstance(x, complex) else math.sin(x)
 
-    def jit_parallel(func: F) -> F:
-        return func
-
     def inline(func: F) -> F:
         return func
 
@@ -49,40 +75,24 @@ if DISABLED:  # pragma: no cover - exercised by setting the variable
     def keep_alive(objs: Any) -> None:
         """Nothing (compiled: keeps ``objs`` alive up to this point)."""
 
+    def numba_threads() -> int:
+        """The CPUs (no numba here)."""
+        return os.cpu_count() or 1
+
     def stack_array(n: int) -> Any:
         """``np.empty(n)`` (compiled: ``n`` float64 on the stack, see the compiled `stack_array`)."""
         import numpy
 
         return numpy.empty(n)
 
-    prange = range
-
 else:
-    import hashlib
-    from pathlib import Path
-
+    import llvmlite.binding as _llvm
     import numba
     from numba.extending import register_jitable
 
-    def _cache_dir() -> str:
-        """A numba cache folder keyed by a hash of every core source file.
+    from . import _cache
 
-        numba invalidates a cached function only when its own file changes, not
-        when a function it inlines from another file does; keying the folder on
-        all of ``atvsim/core`` makes a stale compiled integrator impossible.
-        """
-        src = Path(__file__).resolve().parent
-        digest = hashlib.sha256()
-        for f in sorted(src.glob("*.py")):
-            digest.update(f.name.encode())
-            digest.update(f.read_bytes())
-        base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-            os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "atvsim")
-        return os.path.join(base, f"numba-{numba.__version__}-{digest.hexdigest()[:16]}")
-
-    numba.config.CACHE_DIR = _cache_dir()
-
-    import llvmlite.binding as _llvm
+    _cache.install()
 
     #: LLVM's inlining threshold for the core (LLVM's default at -O3 is 250). The core is written as
     #: many small functions that pass flat arrays; numba compiles each as a separate LLVM function,
@@ -95,44 +105,20 @@ else:
         _llvm.set_option("atvsim", f"-inline-threshold={INLINE_THRESHOLD}")
         _llvm._atvsim_inline_threshold = INLINE_THRESHOLD  # type: ignore[attr-defined]
 
-    import sys
-
-    from numba.core import event as _event
-
-    #: The line written to stderr when the core starts compiling (an empty or stale cache).
-    COMPILE_NOTICE = "atvsim: compiling (first run only): the numerical core is compiled once and cached in {}"
-
-    class _CompileNotice(_event.Listener):  # type: ignore[misc]
-        """Writes `COMPILE_NOTICE` once per process, at the first compilation of a core function.
-
-        numba raises the "numba:compile" event only on a cache miss (a cached
-        function is loaded without it), so a warm cache stays silent.
-        """
-
-        shown = False
-
-        def on_start(self, event: Any) -> None:
-            if _CompileNotice.shown:
-                return
-            func = getattr(event.data.get("dispatcher"), "py_func", None)
-            if getattr(func, "__module__", "").startswith(__package__ or "atvsim.core"):
-                _CompileNotice.shown = True
-                print(COMPILE_NOTICE.format(numba.config.CACHE_DIR), file=sys.stderr, flush=True)
-
-        def on_end(self, event: Any) -> None:
-            pass
-
-    if not getattr(_event, "_atvsim_compile_notice", None):  # once per process, as the LLVM option
-        _event.register("numba:compile", _CompileNotice())
-        _event._atvsim_compile_notice = True  # type: ignore[attr-defined]
+    #: The progress line written to stderr when a core entry point compiles (see `atvsim.core._cache`).
+    COMPILE_NOTICE = _cache.COMPILE_NOTICE
 
     def jit(func: F) -> F:
-        """Compile ``func`` in nopython mode with an on-disk cache; ``.py_func`` is the original."""
-        return numba.njit(cache=True, fastmath=False)(func)  # type: ignore[no-any-return]
+        """Compile ``func`` in nopython mode with an on-disk cache; ``.py_func`` is the original.
 
-    def jit_parallel(func: F) -> F:
-        """`jit` with ``parallel=True``: ``prange`` loops run on all threads."""
-        return numba.njit(cache=True, parallel=True)(func)  # type: ignore[no-any-return]
+        Compiled functions release the GIL while they run (``nogil``): batches run the single-run
+        integrators on Python threads (`atvsim.core.integrate.integrate_batch`).
+        """
+        return numba.njit(cache=True, fastmath=False, nogil=True)(func)  # type: ignore[no-any-return]
+
+    def numba_threads() -> int:
+        """numba's thread count (``NUMBA_NUM_THREADS``, `numba.set_num_threads`): the threads of a batch."""
+        return int(numba.get_num_threads())
 
     def inline(func: F) -> F:
         return register_jitable(func)  # type: ignore[no-any-return]
@@ -223,4 +209,3 @@ else:
 
         return impl
 
-    prange = numba.prange

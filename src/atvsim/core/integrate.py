@@ -25,10 +25,11 @@ The integrator, by role:
 - the event locator (`atvsim.core.events`);
 - run summaries (`atvsim.core.summary`), fed the accepted points;
 - the driver (segments, steps, outputs), compiled into one entry point per
-  method (`integrate_rk4`, `integrate_dopri5`,
-  `integrate_ros23`, `integrate_ros4` and their ``integrate_batch_*``
-  twins), so a run compiles only the stepper it uses. `integrate` and
-  `integrate_batch` pick the entry point by method code.
+  method (`integrate_rk4`, `integrate_dopri5`, `integrate_ros23`,
+  `integrate_ros4`), each compiled once, when the package is built
+  (`atvsim.core.precompile`). `integrate` picks the entry point by method
+  code; `integrate_batch` runs it for many runs on threads (it releases the
+  GIL).
 
 The state size is the initial state's (``x0.shape[0]``).
 
@@ -55,13 +56,15 @@ Status, counters and run summaries are written to ``info`` (named positions in
 
 from __future__ import annotations
 
+import itertools
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
 from . import controls as C
 from . import state as S
-from ._jit import borrow, inline, jit, jit_parallel, keep_alive, prange
+from ._jit import as_readonly, as_writable, borrow, inline, jit, keep_alive, numba_threads
 from .events import (any_crossed, before_start, event_active, event_direction, event_values, point_events,
                      step_events)
 from .runinfo import (FAIL_MAX_STEPS, FAIL_NONE, FAIL_NONFINITE, FAIL_SINGULAR, FAIL_STEP_SIZE, INFO_ENERGY,
@@ -398,56 +401,45 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
         INFO_ENERGY) at every accepted point (default); without, they are NaN
         and each step is cheaper (one load-margin and power evaluation less).
     """
-    _INTEGRATORS[int(method)](p, c, x0, t0, t_end, t_out, breaks, rtol, atol, h_init, max_step, max_steps,
+    # the types the entry points are compiled for (atvsim.core.precompile)
+    _INTEGRATORS[int(method)](as_readonly(p), as_readonly(c), as_writable(x0), float(t0), float(t_end),
+                              as_writable(t_out), as_readonly(breaks), float(rtol), float(atol), float(h_init), float(max_step), int(max_steps),
                               bool(fixed_step), bool(summaries), y_out, x_final, ev_out, info)
 
 
-@jit_parallel
-def integrate_batch_rk4(P, Cs, X0, t_end, t_out, BR, NBR, rtol, atol, h_init, max_step, max_steps, Y, XF, EV, INFO):
-    """`integrate_batch` with METHOD_RK4."""
-    for r in prange(P.shape[0]):
-        integrate_rk4(P[r], Cs[r], X0[r], 0.0, t_end, t_out, BR[r, : NBR[r]], rtol, atol, h_init, max_step,
-                      max_steps, False, True, Y[r], XF[r], EV[r], INFO[r])
-
-
-@jit_parallel
-def integrate_batch_dopri5(P, Cs, X0, t_end, t_out, BR, NBR, rtol, atol, h_init, max_step, max_steps, Y, XF, EV,
-                           INFO):
-    """`integrate_batch` with METHOD_DOPRI5."""
-    for r in prange(P.shape[0]):
-        integrate_dopri5(P[r], Cs[r], X0[r], 0.0, t_end, t_out, BR[r, : NBR[r]], rtol, atol, h_init, max_step,
-                         max_steps, False, True, Y[r], XF[r], EV[r], INFO[r])
-
-
-@jit_parallel
-def integrate_batch_ros23(P, Cs, X0, t_end, t_out, BR, NBR, rtol, atol, h_init, max_step, max_steps, Y, XF, EV,
-                          INFO):
-    """`integrate_batch` with METHOD_ROS23."""
-    for r in prange(P.shape[0]):
-        integrate_ros23(P[r], Cs[r], X0[r], 0.0, t_end, t_out, BR[r, : NBR[r]], rtol, atol, h_init, max_step,
-                        max_steps, False, True, Y[r], XF[r], EV[r], INFO[r])
-
-
-@jit_parallel
-def integrate_batch_ros4(P, Cs, X0, t_end, t_out, BR, NBR, rtol, atol, h_init, max_step, max_steps, Y, XF, EV,
-                         INFO):
-    """`integrate_batch` with METHOD_ROS4."""
-    for r in prange(P.shape[0]):
-        integrate_ros4(P[r], Cs[r], X0[r], 0.0, t_end, t_out, BR[r, : NBR[r]], rtol, atol, h_init, max_step,
-                       max_steps, False, True, Y[r], XF[r], EV[r], INFO[r])
-
-
-_BATCH = {METHOD_RK4: integrate_batch_rk4, METHOD_DOPRI5: integrate_batch_dopri5,
-          METHOD_ROS23: integrate_batch_ros23, METHOD_ROS4: integrate_batch_ros4}
-
-
 def integrate_batch(P, Cs, X0, t_end, t_out, BR, NBR, method, rtol, atol, h_init, max_step, max_steps, Y, XF, EV,
-                    INFO):
-    """`integrate` for every row of ``P`` (runs), in parallel over runs (numba ``prange``).
+                    INFO, threads=None):
+    """`integrate` for every row of ``P`` (runs), in parallel over runs on ``threads`` threads.
 
     ``P`` (runs, MODEL_SIZE), ``Cs`` (runs, control length), ``X0`` (runs, n),
     ``BR`` (runs, k) breakpoints of which the first ``NBR[r]`` count; outputs
     ``Y`` (runs, n_out, n), ``XF`` (runs, n), ``EV`` (runs, k, 3),
-    ``INFO`` (runs, INFO_SIZE).
+    ``INFO`` (runs, INFO_SIZE). ``threads`` defaults to numba's thread count
+    (``NUMBA_NUM_THREADS``, `numba.set_num_threads`).
+
+    Each run is the single-run entry point of the method, which releases the GIL
+    (``nogil``): the threads take the next run from a shared counter, so a batch
+    compiles nothing beyond what one run compiles.
     """
-    _BATCH[int(method)](P, Cs, X0, t_end, t_out, BR, NBR, rtol, atol, h_init, max_step, max_steps, Y, XF, EV, INFO)
+    step = _INTEGRATORS[int(method)]
+    P, Cs, X0, t_out, BR = as_writable(P), as_writable(Cs), as_writable(X0), as_writable(t_out), as_writable(BR)
+    NBR = as_writable(NBR, np.int64)
+    args = (float(t_end), t_out)
+    tol = (float(rtol), float(atol), float(h_init), float(max_step), int(max_steps), False, True)
+    runs = P.shape[0]
+    counter = itertools.count()  # next() is atomic under the GIL
+
+    def worker() -> None:
+        for r in iter(counter.__next__, None):
+            if r >= runs:
+                return
+            step(as_readonly(P[r]), as_readonly(Cs[r]), X0[r], 0.0, *args, as_readonly(BR[r, : NBR[r]]), *tol, Y[r],
+                 XF[r], EV[r], INFO[r])
+
+    n_threads = max(1, min(runs, numba_threads() if threads is None else int(threads)))
+    if n_threads == 1:
+        worker()
+        return
+    with ThreadPoolExecutor(n_threads) as pool:
+        for f in [pool.submit(worker) for _ in range(n_threads)]:
+            f.result()

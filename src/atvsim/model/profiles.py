@@ -21,6 +21,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..core import controls as _cc
+from ..core._jit import as_readonly
 from ..errors import ConfigError
 
 __all__ = [
@@ -72,7 +73,7 @@ class Profile:
         scalar = isinstance(t, (float, int)) or np.ndim(t) == 0
         tt = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
         out = np.empty((tt.size, 3))
-        _cc.eval_profile(self._packed(), 0, tt, out)
+        _cc.eval_profile(as_readonly(self._packed()), 0, tt, out)
         if scalar:
             return float(out[0, k])
         return out[:, k].reshape(np.shape(t))

@@ -23,6 +23,7 @@ from ..core import events as ce
 from ..core.dynamics import contact_series, contact_series_soil
 from ..core import outputs as co
 from ..core import params as P
+from ..core._jit import as_readonly, as_writable
 from ..core import state as S
 from ..core.kinematics import no_slip_yaw_rate, rear_velocity
 from ..core.slope import normal_gravity
@@ -441,7 +442,7 @@ class Model:
         force of a user terrain or a singular linear system.
         """
         p, c = self.params, self.controls
-        x = np.asarray(x, dtype=float)
+        x = as_writable(x)  # the type the entry points are compiled for (atvsim.core.precompile)
         xe = np.empty(x.shape[0])
         u = np.empty(S.N_INPUT)
         z = np.zeros(S.N_UNKNOWN)
@@ -513,7 +514,7 @@ class Model:
             (``atvsim.core.dynamics.contact_series``).
         """
         nt = t.size
-        Y = np.ascontiguousarray(Y, dtype=float)
+        t, Y = as_writable(t), as_writable(Y)  # the types the entry points are compiled for
         XE = np.empty((nt, Y.shape[1]))
         U = np.empty((nt, co.N_PLANT_INPUT))
         Z = np.empty((nt, S.N_UNKNOWN))

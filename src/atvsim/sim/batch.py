@@ -21,6 +21,7 @@ row per run; trajectories are kept only if asked, within ``max_memory``.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
@@ -110,7 +111,8 @@ def simulate_batch(
         Bytes the kept trajectories may take (default 512 MB); more is an error
         that says how much it would take.
     threads : int, optional
-        Threads for the parallel loop (default: numba's, all cores).
+        Threads that share the runs (default: numba's thread count, all cores; the compiled
+        integrators release the GIL).
     invalid : str, optional
         A run whose parameters fail validation: ``"raise"`` (default: a
         `ConfigError` naming the run) or ``"record"`` (the run is not
@@ -182,12 +184,10 @@ def simulate_batch(
     EV = np.zeros((n, opts.max_events, 3))
     INFO = np.zeros((n, ci.INFO_SIZE))
     if threads is not None:
-        import numba
-
-        numba.set_num_threads(v.integer("threads", threads, ge=1, le=numba.config.NUMBA_NUM_THREADS))
+        threads = v.integer("threads", threads, ge=1, le=os.cpu_count() or 1)
     h, max_step, max_steps, _ = cb.step_settings(opts)
     ci.integrate_batch(Pm, Cm, Xm, t_end, t_out, Bm, NB, METHODS[opts.method].code, opts.rtol, opts.atol, h,
-                       max_step, max_steps, Y, XF, EV, INFO)
+                       max_step, max_steps, Y, XF, EV, INFO, threads=threads)
     summary = _summary(cols, n, XF, EV, INFO, opts.method)
     if bad:
         rows = sorted(bad)

@@ -39,6 +39,7 @@ from ..core import events as ce
 from ..core import integrate as ci
 from ..core import outputs as co
 from ..core import state as S
+from ..core._jit import as_readonly, as_writable
 from ..errors import ConfigError, SimulationError
 from ..model.drivers import (PowerDrive, PrescribedSteer, SpeedHold, SprocketTorqueDrive, SteerMoment, SteerServo,
                              ThrustDrive, TrackSpeedDrive)
@@ -206,7 +207,7 @@ class Stepper:
         self.model, values = constant_inputs(model, t=self.t)
         self.inputs = model_inputs(self.model)
         self.options = opts
-        self._p = np.asarray(self.model.params)
+        self._p = as_readonly(self.model.params)
         self._c = np.array(self.model.controls)  # a writable copy: the model's arrays are read-only
         self._slots = {s.name: _value_slot(self._c, s) for s in self.inputs}
         self._specs = {s.name: s for s in self.inputs}
@@ -366,7 +367,7 @@ class Stepper:
     def _solve(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         n = self._x.shape[0]
         xe, u, z, dx = np.empty(n), np.empty(S.N_INPUT), np.zeros(S.N_UNKNOWN), np.zeros(n)
-        if not C.eval_rhs(self._p, self._c, self.t, self._x, xe, u, z, dx):
+        if not C.eval_rhs(self._p, as_readonly(self._c), float(self.t), as_writable(self._x), xe, u, z, dx):
             raise SimulationError(f"singular dynamics matrix at t = {self.t:.6g} s (state {named_state(xe)})")
         return xe, u, z, dx
 
@@ -396,7 +397,7 @@ class Stepper:
         Z = np.empty((1, S.N_UNKNOWN))
         O = np.empty((1, co.N_OUTPUT + len(self.model.extra_outputs)))
         OK = np.empty(1, dtype=np.bool_)
-        co.output_table(self._p, self._c, T, Y, False, np.zeros((1, 18)), XE, U, Z, O, OK)
+        co.output_table(self._p, as_readonly(self._c), T, Y, False, np.zeros((1, 18)), XE, U, Z, O, OK)
         if not OK[0]:
             raise SimulationError(f"singular dynamics matrix at t = {self.t:.6g} s (state {named_state(self._x)})")
         vals = dict(zip(self.output_names, (*XE[0, list(self.model.state_index)], *U[0], *O[0])))
