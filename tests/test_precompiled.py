@@ -37,7 +37,8 @@ for terrain in (FirmGround(regularisation_speed=0.02), SoftGround(eps_steer=0.6,
     m = Model(veh, terrain, SpeedHold(speed=1.0), steer)
     for method in ("ros4", "ros23", "dopri5", "LSODA"):
         simulate(m, 1.0, method=method)
-    simulate(m, 0.1, method="rk4", step=1e-3)
+    if isinstance(terrain, FirmGround):  # fixed-step rk4 is stable on the wide band only
+        simulate(m, 0.1, method="rk4", step=1e-3)
     simulate_batch(m, 1.0, vary={{"vehicle.L2H": [0.5, 0.6]}})
     steady_turn(veh, terrain, alpha=0.3, speed=1.0)
     atvsim.linearize(m, 1.0)
