@@ -14,12 +14,14 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 from setuptools import setup
 from setuptools.command.build_py import build_py
+from setuptools.dist import Distribution
 
 
 class BuildPyPrecompile(build_py):  # type: ignore[misc]
@@ -30,6 +32,8 @@ class BuildPyPrecompile(build_py):  # type: ignore[misc]
         if getattr(self, "editable_mode", False) or os.environ.get("ATVSIM_SKIP_PRECOMPILE", "") not in ("", "0"):
             return
         build_lib = str(Path(self.build_lib).resolve())
+        # a build folder kept from an earlier build (or a checkout's own run-time cache) must not ship
+        shutil.rmtree(Path(build_lib, "atvsim", "core", "_compiled"), ignore_errors=True)
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join([build_lib, *(p for p in sys.path if p)])
         for name in ("ATVSIM_CACHE_DIR", "NUMBA_CACHE_DIR", "ATVSIM_DISABLE_JIT", "NUMBA_DISABLE_JIT"):
@@ -42,4 +46,11 @@ class BuildPyPrecompile(build_py):  # type: ignore[misc]
         subprocess.run([sys.executable, "-c", module.core_only_command([])], check=True, env=env, cwd=build_lib)
 
 
-setup(cmdclass={"build_py": BuildPyPrecompile})
+class CompiledDistribution(Distribution):  # type: ignore[misc]
+    """A wheel tagged for this Python and platform: it carries machine code (numba's cache)."""
+
+    def has_ext_modules(self) -> bool:
+        return True
+
+
+setup(cmdclass={"build_py": BuildPyPrecompile}, distclass=CompiledDistribution)

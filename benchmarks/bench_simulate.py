@@ -16,9 +16,9 @@ in the same run are the figures to compare):
 - the compiled kernel alone (``atvsim.sim.compiled.run``: the time loop, no output table);
 - batches (``simulate_batch``, summaries only) on 1 and 2 threads, runs per second;
 - memory: peak RSS of a child process running a batch of ``--memory-runs`` runs (summaries);
-- cold start: a fresh interpreter importing atvsim and running one ``simulate()`` with
-  ``NUMBA_CACHE_DIR`` pointed at an empty folder (compiles; the compile notice is checked on
-  stderr), then again with that cache filled.
+- first start: a fresh interpreter importing atvsim and running one ``simulate()`` with the
+  installed package's compiled core; then with ``ATVSIM_CACHE_DIR`` pointed at an empty folder
+  (compiles; the progress lines are counted on stderr), then again with that folder filled.
 
 Accuracy: the largest position error of the front CG over the run against a tight solution
 (atvsim ros4 at rtol 1e-11); the plain reference's own tight solution (LSODA, rtol 1e-10) is
@@ -134,7 +134,11 @@ def cold_start(cache_dir, eps):
             f"atvsim.simulate(Model(atvsim.preset('paper-fig5'), FirmGround(regularisation_speed={eps!r}), "
             "SpeedHold(speed=1.0), PrescribedSteer(alpha=atvsim.Ramp(start=math.pi/12, stop=math.pi/4, "
             "duration=10.0))), 50.0); print(time.perf_counter()-t)")
-    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
+    env = dict(os.environ)
+    for name in ("ATVSIM_CACHE_DIR", "NUMBA_CACHE_DIR"):
+        env.pop(name, None)
+    if cache_dir is not None:  # else the installation's own compiled core
+        env["ATVSIM_CACHE_DIR"] = cache_dir
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
     return time.perf_counter() - t0, float(r.stdout.strip().splitlines()[-1]), r.stderr
@@ -302,16 +306,19 @@ def main() -> None:
     print(f"memory: batch of {mem_runs} runs (summaries only) in {float(t_mem):.1f} s ({ok_mem} not failed): "
           f"peak RSS {rss_gb:.2f} GB")
 
-    # cold and warm start
+    # the installed package (its compiled core), then cold and warm starts on a folder of their own
+    inst_wall, inst_in, inst_err = cold_start(None, eps)
     with tempfile.TemporaryDirectory() as tmp:
         cold_wall, cold_in, cold_err = cold_start(tmp, eps)
         warm_wall, warm_in, warm_err = cold_start(tmp, eps)
     head = COMPILE_NOTICE.split("{")[0]
     notice = [ln for ln in cold_err.splitlines() if ln.startswith(head)]
-    print(f"cold start (fresh interpreter, empty NUMBA_CACHE_DIR): {cold_wall:.1f} s wall ({cold_in:.1f} s import + "
-          f"compile + run); compile notice lines on stderr: {len(notice)}")
-    print(f"warm start (cache filled): {warm_wall:.2f} s wall ({warm_in:.2f} s import + run); notice lines: "
-          f"{sum(ln.startswith(head) for ln in warm_err.splitlines())}")
+    print(f"installed start (fresh interpreter, the package's compiled core): {inst_wall:.2f} s wall ({inst_in:.2f} s "
+          f"import + run); entry points compiled: {sum(ln.startswith(head) for ln in inst_err.splitlines())}")
+    print(f"cold start (fresh interpreter, empty ATVSIM_CACHE_DIR): {cold_wall:.1f} s wall ({cold_in:.1f} s import + "
+          f"compile + run); entry points compiled: {len(notice)}")
+    print(f"warm start (that folder filled): {warm_wall:.2f} s wall ({warm_in:.2f} s import + run); entry points "
+          f"compiled: {sum(ln.startswith(head) for ln in warm_err.splitlines())}")
 
     print("\n| target | goal | measured | |")
     print("|---|---|---|---|")
@@ -322,8 +329,9 @@ def main() -> None:
              f"{ratio:.0f}x ({err_e2e:.1e} m vs {ref[3]:.1e} m)", ratio >= 1000 and err_e2e <= ref[3]),
             ("compiled kernel", "<= 1 ms", f"{t_kernel * 1e3:.2f} ms", t_kernel <= 1e-3),
             (f"batch, {threads} threads", ">= 2500 /s", f"{nogil:.0f} /s", nogil >= 2500),
-            ("first run, empty cache", "<= 5 s + notice", f"{cold_wall:.1f} s, notice {len(notice)}",
-             cold_wall <= 5 and len(notice) == 1),
+            ("first run of an installation (its compiled core)", "<= 5 s, nothing compiled",
+             f"{inst_wall:.1f} s, {sum(ln.startswith(head) for ln in inst_err.splitlines())} compiled",
+             inst_wall <= 5 and head not in inst_err),
             ("cached run incl. import", "<= 1.5 s", f"{warm_wall:.2f} s", warm_wall <= 1.5),
             (f"memory, {mem_runs}-run batch", "< 1 GB", f"{rss_gb:.2f} GB", rss_gb < 1.0)):
         print(f"| {what} | {goal} | {got} | {verdict(ok)} |")

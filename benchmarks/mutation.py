@@ -641,7 +641,8 @@ def check_all(mutations: list[Mutation]) -> None:
 
 
 def copy_repo(dest: Path) -> None:
-    ignore = shutil.ignore_patterns(".git", ".venv*", "__pycache__", "*.egg-info", "site", ".hypothesis", "*.pyc")
+    ignore = shutil.ignore_patterns(".git", ".venv*", "__pycache__", "*.egg-info", "site", ".hypothesis", "*.pyc",
+                                    "_compiled")  # a mutant's core compiles into the trial's own cache
     for name in ("src", "tests", "examples", "docs", "benchmarks"):
         if (ROOT / name).exists():
             shutil.copytree(ROOT / name, dest / name, ignore=ignore)
@@ -658,7 +659,7 @@ def copy_repo(dest: Path) -> None:
 
 def run_tests(work: Path, tests: list[str], jit: bool, cache: Path) -> tuple[str, float, str]:
     env = dict(os.environ, PYTHONPATH=str(work / "src"), MPLBACKEND="Agg", ATVSIM_NO_SHOW="1",
-               NUMBA_CACHE_DIR=str(cache), PYTHONDONTWRITEBYTECODE="1")
+               NUMBA_CACHE_DIR=str(cache), PYTHONDONTWRITEBYTECODE="1")  # a folder per core hash
     env.pop("ATVSIM_DISABLE_JIT", None)
     extra: list[str] = []
     if not jit:

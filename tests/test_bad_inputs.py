@@ -91,8 +91,8 @@ def test_real_process_prints_no_traceback(tmp_path):
         kind, expect = header(CORPUS / name)
         r = subprocess.run([sys.executable, "-m", "atvsim.cli", *command(kind, CORPUS / name, tmp_path)],
                            capture_output=True, text=True)
-        # the one-line compile notice of a cold numba cache (docs/performance.md) is not part of the error
-        lines = [ln for ln in r.stderr.strip().splitlines() if not ln.startswith("atvsim: compiling (first run only)")]
+        # the progress lines of an entry point compiled at run time (docs/performance.md) are not part of the error
+        lines = [ln for ln in r.stderr.strip().splitlines() if not ln.startswith("atvsim: compil")]
         assert r.returncode == 2 and "Traceback" not in r.stderr and len(lines) == 1, r.stderr
         assert all(e in r.stderr for e in expect), r.stderr
 

@@ -426,13 +426,13 @@ def test_compile_progress_lines_on_a_cache_miss_and_silent_on_a_hit(tmp_path):
             "co._unit_outputs(np.zeros(9), 1, 1, 0.1, 0.2, 0.0, 0.0, 3.0, 4.0, 0.5)\nprint(row[0], row[1])\n")
     env = dict(os.environ, ATVSIM_CACHE_DIR=str(tmp_path))
     env.pop("ATVSIM_DISABLE_JIT", None)
-    start = COMPILE_NOTICE.format(name="outputs._unit_outputs", folder=tmp_path)
+    start = COMPILE_NOTICE.split("{folder}")[0].format(name="outputs._unit_outputs") + str(tmp_path) + ": "
     done = COMPILE_DONE.split("{seconds")[0].format(name="outputs._unit_outputs")
     cold = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
     assert cold.returncode == 0, cold.stderr
     assert cold.stdout.split() == ["3.0", "4.0"]
     lines = cold.stderr.splitlines()
-    assert lines.count(start) == 2, cold.stderr
+    assert sum(ln.startswith(start) and ln.endswith(") ...") for ln in lines) == 2, cold.stderr
     ends = [ln for ln in lines if ln.startswith(done)]
     assert len(ends) == 2 and all(float(ln[len(done):].split()[0]) > 0 for ln in ends), cold.stderr
     assert any(f.suffix == ".nbi" for f in tmp_path.iterdir())  # cached in the folder named

@@ -63,7 +63,7 @@ for name, sig, seconds in _cache.COMPILED:
 def _env() -> dict[str, str]:
     env = dict(os.environ, MPLBACKEND="Agg")
     for name in ("ATVSIM_CACHE_DIR", "NUMBA_CACHE_DIR", "ATVSIM_DISABLE_JIT"):
-        env.pop(name, None)  # the installation's own cache folder
+        env.pop(name, None)  # the installation's own cache folder (the other tests use a copy: conftest.py)
     return env
 
 

@@ -5,13 +5,15 @@ machine code is kept in one folder, chosen once per process (`cache_folder`):
 
 1. ``$ATVSIM_CACHE_DIR`` if set (used as given; nothing is copied into it);
 2. else ``$NUMBA_CACHE_DIR/numba-<version>-<digest>`` if ``NUMBA_CACHE_DIR`` is set;
-3. else the package's own ``atvsim/core/_compiled`` if it is writable: the folder
-   that building the package fills (`atvsim.core.precompile`), so that an installed
-   atvsim compiles nothing in front of its user;
-4. else ``~/.cache/atvsim/numba-<version>-<digest>`` (``$XDG_CACHE_HOME`` if set).
+3. else the package's own ``atvsim/core/_compiled``: the folder that building the
+   package fills (`atvsim.core.precompile`), so that an installed atvsim compiles
+   nothing in front of its user;
+4. ``~/.cache/atvsim/numba-<version>-<digest>`` (``$XDG_CACHE_HOME`` if set), then
+   ``<temporary folder>/atvsim-<uid>/numba-<version>-<digest>``.
 
-Folders 2 and 4 are seeded once with the files built into the package, so a
-read-only installation starts warm too. ``<digest>`` is a hash of every core
+The first of these that can be written is taken (a compilation must be able to
+save). Folders 2 and 4 are seeded once with the files built into the package,
+so a read-only installation starts warm too. ``<digest>`` is a hash of every core
 source file, and it is also each cached function's source stamp: numba checks
 a cached function only against its own file, while the core's integrators
 inline functions from every other core file, so any change to the core makes
@@ -30,8 +32,10 @@ import hashlib
 import os
 import shutil
 import sys
+import tempfile
 import threading
 import time
+import uuid
 from pathlib import Path
 from typing import Any
 
@@ -47,7 +51,7 @@ CORE_DIR = Path(__file__).resolve().parent
 SHIPPED_DIR = CORE_DIR / "_compiled"
 
 #: The line written to stderr when an atvsim entry point starts compiling.
-COMPILE_NOTICE = "atvsim: compiling {name} (not in the compiled cache {folder}) ..."
+COMPILE_NOTICE = "atvsim: compiling {name} (not in the compiled cache {folder}: {why}) ..."
 #: The line written when it is done.
 COMPILE_DONE = "atvsim: compiled {name} in {seconds:.1f} s"
 
@@ -75,7 +79,7 @@ def source_digest() -> str:
 def _writable(folder: Path) -> bool:
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        probe = folder / f".probe-{os.getpid()}"
+        probe = folder / f".probe-{uuid.uuid4().hex}"
         probe.write_bytes(b"")
         probe.unlink()
     except OSError:
@@ -84,42 +88,74 @@ def _writable(folder: Path) -> bool:
 
 
 def _seed(folder: Path) -> None:
-    """Copy the package's built cache into ``folder`` once (files already there are kept)."""
+    """Copy the package's built cache into ``folder`` once (files already there are kept).
+
+    Data files go before index files, each written under a unique name and renamed (atomic), so a
+    process reading the folder meanwhile sees an index only once its data is there."""
     marker = folder / f".seeded-{source_digest()}"
     if marker.exists() or not SHIPPED_DIR.is_dir():
         return
-    for f in SHIPPED_DIR.iterdir():
+    files = sorted((f for f in SHIPPED_DIR.iterdir() if f.suffix in (".nbc", ".nbi")), key=lambda f: f.suffix)
+    for f in files:  # .nbc before .nbi
         target = folder / f.name
-        if f.suffix in (".nbi", ".nbc") and not target.exists():
-            tmp = folder / f".{f.name}.{os.getpid()}.tmp"
+        if not target.exists():
+            tmp = folder / f".{f.name}.{uuid.uuid4().hex}.tmp"
             shutil.copyfile(f, tmp)
-            os.replace(tmp, target)  # atomic: a concurrent process sees the whole file or none
+            os.replace(tmp, target)
     marker.write_bytes(b"")
 
 
+def _candidates() -> list[tuple[Path, bool]]:
+    """(folder, seed it) in the order of the module docstring; the last, a temporary folder, always works."""
+    keyed = f"numba-{numba.__version__}-{source_digest()}"
+    if os.environ.get("ATVSIM_CACHE_DIR"):
+        first = [(Path(os.environ["ATVSIM_CACHE_DIR"]), False)]
+    elif os.environ.get("NUMBA_CACHE_DIR"):
+        first = [(Path(os.environ["NUMBA_CACHE_DIR"]) / keyed, True), (SHIPPED_DIR, False)]
+    else:
+        first = [(SHIPPED_DIR, False)]
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    user = f"atvsim-{os.getuid()}" if hasattr(os, "getuid") else "atvsim"
+    return [*first, (Path(base) / "atvsim" / keyed, True), (Path(tempfile.gettempdir()) / user / keyed, True)]
+
+
 def cache_folder() -> str:
-    """The folder of the compiled core for this process (see the module docstring)."""
+    """The folder of the compiled core for this process (see the module docstring).
+
+    The first writable one of the candidates: a folder that cannot be written (a read-only
+    installation, a read-only home) is passed over, since a compilation must be able to save."""
     global _FOLDER
     if _FOLDER is not None:
         return _FOLDER
-    keyed = f"numba-{numba.__version__}-{source_digest()}"
-    own = os.environ.get("ATVSIM_CACHE_DIR")
-    if own:
-        folder = Path(own)
-        folder.mkdir(parents=True, exist_ok=True)
-    elif os.environ.get("NUMBA_CACHE_DIR"):
-        folder = Path(os.environ["NUMBA_CACHE_DIR"]) / keyed
-        folder.mkdir(parents=True, exist_ok=True)
-        _seed(folder)
-    elif _writable(SHIPPED_DIR):
-        folder = SHIPPED_DIR
-    else:
-        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-        folder = Path(base) / "atvsim" / keyed
-        folder.mkdir(parents=True, exist_ok=True)
-        _seed(folder)
-    _FOLDER = str(folder)
-    return _FOLDER
+    for folder, seed in _candidates():
+        if _writable(folder):
+            if seed:
+                try:
+                    _seed(folder)
+                except OSError:  # a partly seeded folder still works: what is missing compiles
+                    pass
+            _FOLDER = str(folder)
+            return _FOLDER
+    raise OSError("atvsim: no writable folder for the compiled core (ATVSIM_CACHE_DIR, the package, "
+                  "~/.cache and the temporary folder are all read-only)")
+
+
+def build_note() -> str:
+    """What the package's compiled core was built for, against this process (for the progress line)."""
+    try:
+        built = dict(kv.split("=", 1) for kv in (SHIPPED_DIR / "BUILD").read_text().split())
+    except (OSError, ValueError):
+        return "the package was built without its compiled core"
+    here = build_info()
+    diff = [f"{k} {built.get(k)} (here {v})" for k, v in here.items() if built.get(k) != v]
+    return ("built for " + ", ".join(diff)) if diff else "a signature or entry point the build did not compile"
+
+
+def build_info() -> dict[str, str]:
+    """numba's version, the CPU numba compiles for and the core's source hash."""
+    import llvmlite.binding as llvm
+
+    return {"numba": numba.__version__, "cpu": llvm.get_host_cpu_name(), "core": source_digest()}
 
 
 class CoreCacheLocator(caching._CacheLocator):  # type: ignore[misc]
@@ -180,7 +216,7 @@ class _Progress(event.Listener):  # type: ignore[misc]
         self.current = (named[0], named[1], time.perf_counter())
         if not NOTICES:
             return
-        line = COMPILE_NOTICE.format(name=named[0], folder=cache_folder())
+        line = COMPILE_NOTICE.format(name=named[0], folder=cache_folder(), why=build_note())
         print(line, file=sys.stderr, flush=True)
         if sys.stderr.isatty():
             self.stop = threading.Event()
@@ -203,9 +239,12 @@ class _Progress(event.Listener):  # type: ignore[misc]
             self.stop = None
             print("\r", end="", file=sys.stderr)
         seconds = time.perf_counter() - t0
-        COMPILED.append((name, sig, seconds))
+        failed = bool(getattr(ev, "exc_details", None)) and ev.exc_details[0] is not None
+        if not failed:
+            COMPILED.append((name, sig, seconds))
         if NOTICES:
-            print(COMPILE_DONE.format(name=name, seconds=seconds), file=sys.stderr, flush=True)
+            line = f"atvsim: compiling {name} failed" if failed else COMPILE_DONE.format(name=name, seconds=seconds)
+            print(line, file=sys.stderr, flush=True)
 
 
 def install() -> None:

@@ -117,8 +117,8 @@ else:
         return numba.njit(cache=True, fastmath=False, nogil=True)(func)  # type: ignore[no-any-return]
 
     def numba_threads() -> int:
-        """numba's thread count (``NUMBA_NUM_THREADS``, `numba.set_num_threads`): the threads of a batch."""
-        return int(numba.get_num_threads())
+        """``NUMBA_NUM_THREADS`` (default: the CPUs): the threads of a batch."""
+        return int(numba.config.NUMBA_NUM_THREADS)
 
     def inline(func: F) -> F:
         return register_jitable(func)  # type: ignore[no-any-return]

@@ -58,6 +58,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -414,8 +415,8 @@ def integrate_batch(P, Cs, X0, t_end, t_out, BR, NBR, method, rtol, atol, h_init
     ``P`` (runs, MODEL_SIZE), ``Cs`` (runs, control length), ``X0`` (runs, n),
     ``BR`` (runs, k) breakpoints of which the first ``NBR[r]`` count; outputs
     ``Y`` (runs, n_out, n), ``XF`` (runs, n), ``EV`` (runs, k, 3),
-    ``INFO`` (runs, INFO_SIZE). ``threads`` defaults to numba's thread count
-    (``NUMBA_NUM_THREADS``, `numba.set_num_threads`).
+    ``INFO`` (runs, INFO_SIZE). ``threads`` defaults to ``NUMBA_NUM_THREADS``
+    (the CPUs).
 
     Each run is the single-run entry point of the method, which releases the GIL
     (``nogil``): the threads take the next run from a shared counter, so a batch
@@ -428,10 +429,11 @@ def integrate_batch(P, Cs, X0, t_end, t_out, BR, NBR, method, rtol, atol, h_init
     tol = (float(rtol), float(atol), float(h_init), float(max_step), int(max_steps), False, True)
     runs = P.shape[0]
     counter = itertools.count()  # next() is atomic under the GIL
+    stop = threading.Event()  # set by a failing thread (or an interrupt): the others take no new run
 
     def worker() -> None:
         for r in iter(counter.__next__, None):
-            if r >= runs:
+            if r >= runs or stop.is_set():
                 return
             step(as_readonly(P[r]), as_readonly(Cs[r]), X0[r], 0.0, *args, as_readonly(BR[r, : NBR[r]]), *tol, Y[r],
                  XF[r], EV[r], INFO[r])
@@ -441,5 +443,10 @@ def integrate_batch(P, Cs, X0, t_end, t_out, BR, NBR, method, rtol, atol, h_init
         worker()
         return
     with ThreadPoolExecutor(n_threads) as pool:
-        for f in [pool.submit(worker) for _ in range(n_threads)]:
-            f.result()
+        futures = [pool.submit(worker) for _ in range(n_threads)]
+        try:
+            for f in futures:
+                f.result()
+        except BaseException:
+            stop.set()
+            raise

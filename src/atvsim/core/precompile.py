@@ -46,6 +46,7 @@ ENTRY_POINTS: tuple[tuple[str, str, str, int], ...] = (
     ("integrate", "integrate_ros23", _INTEGRATOR, 0),
     ("integrate", "integrate_dopri5", _INTEGRATOR, 0),
     ("integrate", "integrate_rk4", _INTEGRATOR, 0),
+    ("steppers", "jacobian_at", "f1r f1r f f f1 f1", 0),
     ("outputs", "output_table", "f1r f1r f1 f2 b f2 f2 f2 f2 f2 b1", 1),
     ("controls", "eval_rhs", "f1r f1r f f1 f1 f1 f1 f1", 1),
     ("controls", "eval_rhs_from_basis", "f1r f1r f f1 f1 f1 f1 f1 f1", 1),
@@ -60,6 +61,8 @@ ENTRY_POINTS: tuple[tuple[str, str, str, int], ...] = (
     ("dynamics", "soil_track_thrusts", "f1r f1 f1 i f1 f1", 1),
     ("dynamics", "contact_series", "f1r f2 f2 f1 f4 f4", 1),
     ("dynamics", "contact_series_soil", "f1r f2 f2 f1 f2 f4 f4", 1),
+    ("dynamics", "system_matrices", "f1r f1 f1 i f2 f2", 1),
+    ("dynamics", "solve_unknowns_reference", "f1r f1 f1 i f1", 1),
 )
 
 
@@ -139,10 +142,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"atvsim: compiling the core failed (exit statuses {codes})", file=sys.stderr)
         return 1
     # one more pass in this process: every entry now loads from the cache (a check that the build is complete)
-    compile_entries(list(range(len(ENTRY_POINTS))), out=open(os.devnull, "w"))
-    missed = list(_cache.COMPILED)
-    print(f"atvsim: compiled the numerical core in {time.perf_counter() - start:.0f} s"
-          + (f" ({len(missed)} entry points compiled again on the check: {missed})" if missed else ""), flush=True)
+    with open(os.devnull, "w") as devnull:
+        compile_entries(list(range(len(ENTRY_POINTS))), out=devnull)
+    folder = Path(_cache.cache_folder())
+    (folder / "BUILD").write_text(" ".join(f"{k}={v}" for k, v in _cache.build_info().items()) + "\n")
+    print(f"atvsim: compiled the numerical core in {time.perf_counter() - start:.0f} s", flush=True)
+    if _cache.COMPILED:  # the cache did not keep what the processes compiled: the build is incomplete
+        print(f"atvsim: warning: {len(_cache.COMPILED)} entry points compiled again on the check, so they will "
+              f"compile at first use: {[name for name, _, _ in _cache.COMPILED]}", file=sys.stderr, flush=True)
     return 0
 
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..core import controls as _cc
-from ..core._jit import as_readonly
+from ..core._jit import as_readonly, as_writable
 from ..errors import ConfigError
 
 __all__ = [
@@ -71,7 +71,7 @@ class Profile:
 
     def _eval(self, t: Any, k: int) -> Any:
         scalar = isinstance(t, (float, int)) or np.ndim(t) == 0
-        tt = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        tt = as_writable(np.atleast_1d(np.asarray(t, dtype=float)).ravel())
         out = np.empty((tt.size, 3))
         _cc.eval_profile(as_readonly(self._packed()), 0, tt, out)
         if scalar:

@@ -80,6 +80,12 @@ def model_array(
         (`PAPER_OPTIONS`) to study their effect one by one.
     slope : Slope, optional
         The terrain plane (default level ground; level packs exact zeros).
+
+    Returns
+    -------
+    numpy.ndarray (MODEL_SIZE,)
+        Read-only, as the core's entry points are compiled for it (`atvsim.core.precompile`);
+        ``.copy()`` gives an array to edit.
     """
     if not isinstance(formulation, str) or formulation not in FORMULATIONS:
         raise ConfigError(f"formulation = {formulation!r}: expected one of {', '.join(FORMULATIONS)}")
@@ -110,6 +116,7 @@ def model_array(
     pack_soil = getattr(terrain, "pack_soil", None)
     if pack_soil is not None:  # SoilGround: the soil block, after gravity and the slope it depends on
         pack_soil(p, vehicle)
+    p.setflags(write=False)
     return p
 
 
@@ -441,8 +448,8 @@ class Model:
         Raises `SimulationError` on a non-finite input, a non-finite ground
         force of a user terrain or a singular linear system.
         """
-        p, c = self.params, self.controls
-        x = as_writable(x)  # the type the entry points are compiled for (atvsim.core.precompile)
+        p, c = as_readonly(self.params), as_readonly(self.controls)  # the types compiled for (an unpickled
+        x = as_writable(x)  # Model may hold writable arrays; atvsim.core.precompile)
         xe = np.empty(x.shape[0])
         u = np.empty(S.N_INPUT)
         z = np.zeros(S.N_UNKNOWN)
@@ -520,7 +527,7 @@ class Model:
         Z = np.empty((nt, S.N_UNKNOWN))
         O = np.empty((nt, co.N_OUTPUT + len(self.extra_outputs)))
         OK = np.empty(nt, dtype=np.bool_)
-        p, c = self.params, self.controls
+        p, c = as_readonly(self.params), as_readonly(self.controls)
         if self.compiled:
             co.output_table(p, c, t, Y, False, np.zeros((1, 18)), XE, U, Z, O, OK)
         else:

@@ -546,7 +546,7 @@ def run_sweep(
         single-threaded worker process per core, or ``workers``), reachable
         only with temporary TLS credentials of this run, on the loopback
         interface; ``"synchronous"``: in this process, without Dask (all cores
-        through numba threads); otherwise the address of a Dask scheduler
+        through the batch's threads); otherwise the address of a Dask scheduler
         (``tcp://host:8786``).
     client : dask.distributed.Client, optional
         Use this client instead (``scheduler`` is then ignored).
