@@ -666,8 +666,8 @@ def run_tests(work: Path, tests: list[str], jit: bool, cache: Path) -> tuple[str
         env["ATVSIM_DISABLE_JIT"] = "1"
         for d in NOJIT_DESELECT:
             extra += ["--deselect", d]
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", f"--timeout={TEST_TIMEOUT}",
-           "--timeout-method=thread", *extra, *tests]
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-n", "0", "-p", "no:cacheprovider",
+           f"--timeout={TEST_TIMEOUT}", "--timeout-method=thread", *extra, *tests]  # one process: -x stops at once
     t0 = time.perf_counter()
     try:
         r = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=RUN_TIMEOUT)
