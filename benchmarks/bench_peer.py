@@ -29,9 +29,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import statistics
 import sys
-import time
 
 import numpy as np
 
@@ -39,6 +37,7 @@ from atvsim import FirmGround, Model, PrescribedSteer, Ramp, SpeedHold, preset, 
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import peer_numbalsoda as pn  # noqa: E402
+from timing import median_time  # noqa: E402
 from atvsim.sim.options import DEFAULT_METHOD  # noqa: E402
 
 T_END = 50.0
@@ -48,16 +47,6 @@ T_OUT = np.linspace(0.0, T_END, 1001)
 def model(eps: float, a1: float = math.pi / 4) -> Model:
     return Model(preset("paper-fig5"), FirmGround(regularisation_speed=eps), SpeedHold(speed=1.0),
                  PrescribedSteer(alpha=Ramp(start=math.pi / 12, stop=a1, duration=10.0)))
-
-
-def median_time(fn, repeat: int) -> tuple[float, object]:
-    out = fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
 
 
 def errors(xy: np.ndarray, ref: np.ndarray) -> tuple[float, float]:

@@ -50,7 +50,8 @@ from atvsim.core import controls as C
 from atvsim.core import runinfo as R
 from atvsim.core import state as S
 from atvsim.core import steppers as st
-from atvsim.core._jit import COMPILE_NOTICE, borrow, jit, keep_alive
+from atvsim.core._cache import COMPILE_NOTICE
+from atvsim.core._jit import borrow, jit, keep_alive
 from atvsim.sim import compiled as cp
 from atvsim.sim.options import DEFAULT_METHOD
 

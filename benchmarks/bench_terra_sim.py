@@ -20,8 +20,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import statistics
-import time
 
 import numpy as np
 
@@ -29,6 +27,7 @@ from atvsim import (FirmGround, Model, PrescribedSteer, Ramp, SoftGround, SoilGr
                     preset)
 from atvsim.core import runinfo as ci
 from atvsim.sim import compiled as cp
+from timing import median_time  # benchmarks/timing.py (this script's folder is on the path)
 
 VEH = preset("paper-fig5")
 STEER = PrescribedSteer(alpha=Ramp(start=math.pi / 12, stop=math.pi / 4, duration=10.0))
@@ -49,16 +48,6 @@ def runner(model: Model, method: str, rtol: float):
     br = np.asarray(model.breakpoints)
     return lambda: cp.run(model.params, model.controls, x0, T_END, T_OUT, br, method, rtol, rtol * 1e-2, 0.0, 1e300,
                           10**7)
-
-
-def median_time(fn, repeat: int) -> tuple[float, dict]:
-    out = fn()  # compile / load
-    ts = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts), out
 
 
 def main() -> None:

@@ -1,3 +1,4 @@
+import atexit
 import importlib.util
 import os
 import shutil
@@ -18,6 +19,7 @@ def _session_cache() -> None:
         return
     shipped = Path(list(spec.submodule_search_locations)[0]) / "core" / "_compiled"
     copy = Path(tempfile.mkdtemp(prefix="atvsim-test-cache-"))
+    atexit.register(shutil.rmtree, copy, ignore_errors=True)  # this process outlives the xdist workers
     if shipped.is_dir():
         shutil.copytree(shipped, copy, dirs_exist_ok=True)
     os.environ["ATVSIM_CACHE_DIR"] = str(copy)

@@ -7,7 +7,7 @@ Compiled functions are cached on disk (``cache=True``) in the folder that
 (`atvsim.core.precompile`), so nothing compiles in front of a user. An entry
 point that must compile at run time (a cache built for another CPU or numba, a
 signature the build did not cover) writes a progress line to stderr naming it
-and how long it took (`COMPILE_NOTICE`).
+and how long it took (`atvsim.core._cache.COMPILE_NOTICE`).
 ``inline`` marks helpers that are plain Python functions when called from
 Python (broadcasting over numpy arrays) and compiled inline when called from
 compiled code (numba's ``register_jitable``). ``stack_array`` gives compiled code scratch
@@ -104,9 +104,6 @@ else:
     if not getattr(_llvm, "_atvsim_inline_threshold", None):
         _llvm.set_option("atvsim", f"-inline-threshold={INLINE_THRESHOLD}")
         _llvm._atvsim_inline_threshold = INLINE_THRESHOLD  # type: ignore[attr-defined]
-
-    #: The progress line written to stderr when a core entry point compiles (see `atvsim.core._cache`).
-    COMPILE_NOTICE = _cache.COMPILE_NOTICE
 
     def jit(func: F) -> F:
         """Compile ``func`` in nopython mode with an on-disk cache; ``.py_func`` is the original.

@@ -404,8 +404,9 @@ def integrate(p, c, x0, t0, t_end, t_out, breaks, method, rtol, atol, h_init, ma
     """
     # the types the entry points are compiled for (atvsim.core.precompile)
     _INTEGRATORS[int(method)](as_readonly(p), as_readonly(c), as_writable(x0), float(t0), float(t_end),
-                              as_writable(t_out), as_readonly(breaks), float(rtol), float(atol), float(h_init), float(max_step), int(max_steps),
-                              bool(fixed_step), bool(summaries), y_out, x_final, ev_out, info)
+                              as_writable(t_out), as_readonly(breaks), float(rtol), float(atol), float(h_init),
+                              float(max_step), int(max_steps), bool(fixed_step), bool(summaries), y_out, x_final,
+                              ev_out, info)
 
 
 def integrate_batch(P, Cs, X0, t_end, t_out, BR, NBR, method, rtol, atol, h_init, max_step, max_steps, Y, XF, EV,
@@ -432,7 +433,7 @@ def integrate_batch(P, Cs, X0, t_end, t_out, BR, NBR, method, rtol, atol, h_init
     stop = threading.Event()  # set by a failing thread (or an interrupt): the others take no new run
 
     def worker() -> None:
-        for r in iter(counter.__next__, None):
+        for r in counter:
             if r >= runs or stop.is_set():
                 return
             step(as_readonly(P[r]), as_readonly(Cs[r]), X0[r], 0.0, *args, as_readonly(BR[r, : NBR[r]]), *tol, Y[r],

@@ -90,13 +90,16 @@ def compile_entries(indices: list[int], out: Any = sys.stdout) -> float:
     """Compile (or load) the entry points at ``indices`` of `ENTRY_POINTS`; returns the seconds taken."""
     from . import _cache
 
-    _cache.NOTICES = False  # this prints its own lines
+    notices, _cache.NOTICES = _cache.NOTICES, False  # this prints its own lines
     start = time.perf_counter()
-    for k in indices:
-        module, name, codes, _ = ENTRY_POINTS[k]
-        t0 = time.perf_counter()
-        _dispatcher(module, name).compile(signature(codes))
-        print(f"  {module}.{name} [{codes}]: {time.perf_counter() - t0:.1f} s", file=out, flush=True)
+    try:
+        for k in indices:
+            module, name, codes, _ = ENTRY_POINTS[k]
+            t0 = time.perf_counter()
+            _dispatcher(module, name).compile(signature(codes))
+            print(f"  {module}.{name} [{codes}]: {time.perf_counter() - t0:.1f} s", file=out, flush=True)
+    finally:
+        _cache.NOTICES = notices
     return time.perf_counter() - start
 
 

@@ -23,7 +23,7 @@ from ..core import events as ce
 from ..core.dynamics import contact_series, contact_series_soil
 from ..core import outputs as co
 from ..core import params as P
-from ..core._jit import as_readonly, as_writable
+from ..core._jit import as_writable
 from ..core import state as S
 from ..core.kinematics import no_slip_yaw_rate, rear_velocity
 from ..core.slope import normal_gravity
@@ -448,8 +448,8 @@ class Model:
         Raises `SimulationError` on a non-finite input, a non-finite ground
         force of a user terrain or a singular linear system.
         """
-        p, c = as_readonly(self.params), as_readonly(self.controls)  # the types compiled for (an unpickled
-        x = as_writable(x)  # Model may hold writable arrays; atvsim.core.precompile)
+        p, c = self.params, self.controls  # read-only (set in __init__), as the core is compiled for
+        x = as_writable(x)  # the type the entry points are compiled for (atvsim.core.precompile)
         xe = np.empty(x.shape[0])
         u = np.empty(S.N_INPUT)
         z = np.zeros(S.N_UNKNOWN)
@@ -527,7 +527,7 @@ class Model:
         Z = np.empty((nt, S.N_UNKNOWN))
         O = np.empty((nt, co.N_OUTPUT + len(self.extra_outputs)))
         OK = np.empty(nt, dtype=np.bool_)
-        p, c = as_readonly(self.params), as_readonly(self.controls)
+        p, c = self.params, self.controls
         if self.compiled:
             co.output_table(p, c, t, Y, False, np.zeros((1, 18)), XE, U, Z, O, OK)
         else:
