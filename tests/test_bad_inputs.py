@@ -48,13 +48,15 @@ def command(kind, path, tmp):
         return ["steady", "--terrain", str(path), "--alpha", "0.3"]
     if kind == "scenario":
         return ["simulate", str(path), "--out", str(tmp / "out.csv")]
+    if kind == "maneuver":
+        return ["maneuver", str(path), "--out", str(tmp / "out.csv")]
     return ["sweep", str(path), "--out", str(tmp / "sweep"), "--scheduler", "synchronous", "--no-progress"]
 
 
 def test_corpus_is_large_and_covers_every_kind():
     kinds = [header(p)[0] for p in FILES]
     assert len(FILES) >= 60
-    assert {"vehicle", "terrain", "scenario", "sweep"} == set(kinds)
+    assert {"vehicle", "terrain", "scenario", "sweep", "maneuver"} == set(kinds)
 
 
 @pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)

@@ -31,6 +31,7 @@ from ..model.vehicle import Vehicle
 from ..sim.assembly import STANDARD_GRAVITY, Model
 from ..sim.results import TimeResponse
 from ..sim.simulation import simulate
+from .maneuverspec import check_spec, steadiness
 from .steady import steady_turn
 
 __all__ = ["MANEUVERS", "ManeuverResult", "VehicleData", "list_maneuvers", "load_maneuver", "vehicle_data",
@@ -124,8 +125,8 @@ def load_maneuver(name: str | os.PathLike[str]) -> dict[str, Any]:
     else:
         raise ConfigError(f"maneuver {s!r}: expected one of {', '.join(MANEUVERS)} or a .toml file")
     if data.get("kind") not in MANEUVERS:
-        raise ConfigError(f"maneuver {s}: kind = {data.get('kind')!r}: expected one of {', '.join(MANEUVERS)}")
-    return data
+        raise ConfigError(f"maneuver {s}: kind = {v.show(data.get('kind'))}: expected one of {', '.join(MANEUVERS)}")
+    return check_spec(s, data)
 
 
 def vehicle_data(vehicle: Vehicle, steering: str | Cylinders | None = None) -> VehicleData:
@@ -210,16 +211,15 @@ def _slope_note(slope: Slope | None) -> str:
 def steady_circle(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleData, slope: Slope | None,
                   speed: float | None = None) -> ManeuverResult:
     """Steady circle at the articulation limit (SAE J695 turning diameters)."""
-    v.check_keys("steady-circle", spec, {"kind", "description", "settle_time", "laps", "dt", "method"})
     cyl = vd.cylinders
     amax = cyl.articulation_limit
     vs = vd.speeds["circle_speed"] if speed is None else speed
     r_kin = (veh.L1H * math.cos(amax) + veh.L2H) / math.sin(amax)
-    settle = float(spec.get("settle_time", 15.0))
-    t_end = settle + float(spec.get("laps", 1.0)) * 2 * math.pi * r_kin / vs
-    model = Model(veh, ter, SpeedHold(speed=vs), HydraulicSteer(cylinders=cyl, alpha=amax), slope=slope,
-                  events=(LiftOff(terminal=False),))
-    res = simulate(model, t_end, method=spec.get("method", "ros23"), dt=float(spec.get("dt", 0.05)))
+    settle = spec["settle_time"]
+    t_end = settle + spec["laps"] * 2 * math.pi * r_kin / vs
+    steer = HydraulicSteer(cylinders=cyl, alpha=amax, gain=spec["gain"], compressible=spec["compressible"])
+    model = Model(veh, ter, SpeedHold(speed=vs), steer, slope=slope, events=(LiftOff(terminal=False),))
+    res = simulate(model, t_end, method=spec["method"], dt=spec["dt"])
     out = ManeuverResult("steady-circle", run=res)
     rec = res.time >= settle
     cx, cy, r1, rms = _fit_circle(res["x1"][rec], res["y1"][rec])
@@ -244,8 +244,18 @@ def steady_circle(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleD
     out.add("steer_moment", float(np.mean(res["M"][rec])), "N m", "mean over the recorded laps")
     out.add("min_load_margin", float(np.min(res["load_margin"])), "", "< 0: lift-off")
     out.add("events", "; ".join(e.message for e in res.events) or "none", "", "")
+    out.add("oil", "compressible" if spec["compressible"] else "incompressible", "",
+            f"servo gain {spec['gain']:g} 1/rad (docs/maneuvers.md, why the circle is run on incompressible oil)")
+    _steady_rows(out, res, rec, "the recorded laps", (("v1x", "speed", "m/s"), ("w1", "yaw_rate", "rad/s"),
+                                                      ("alpha", "articulation", "rad"), ("M", "steer_moment", "N m")))
     out.extra.update(centre=(cx, cy), r1=r1, d_t=d_t, d_w=d_w, settle=settle)
     return out
+
+
+def _steady_rows(out: ManeuverResult, res: TimeResponse, sel: np.ndarray, part: str,
+                 quantities: tuple[tuple[str, str, str], ...]) -> None:
+    rows, _ = steadiness(res, sel, quantities, part)
+    out.rows.extend(rows)
 
 
 def _subset(res: TimeResponse, sel: np.ndarray) -> TimeResponse:
@@ -256,6 +266,9 @@ def _subset(res: TimeResponse, sel: np.ndarray) -> TimeResponse:
 
 
 # ---------------------------------------------------------------------------------------- double lane change
+
+#: The lane change's steadiness is measured over the last RUN_OUT seconds of its straight run-out, s.
+RUN_OUT = 2.0
 
 
 def lane_change_geometry(spec: dict[str, Any], width: float) -> dict[str, Any]:
@@ -288,21 +301,16 @@ def lane_change_path(geo: dict[str, Any], lead_in: float, lead_out: float, spaci
 def double_lane_change(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleData, slope: Slope | None,
                        speed: float | None = None) -> ManeuverResult:
     """ISO 3888-2 double lane change by pure pursuit on the hydraulic steering."""
-    v.check_keys("double-lane-change", spec, {"kind", "description", "sections", "lane_factor", "lane_offset", "gap",
-                                              "exit_lane_max", "lead_in", "lead_out", "lookahead_min",
-                                              "lookahead_time", "dt", "method"})
     vs = vd.speeds["lane_change_speed"] if speed is None else speed
     geo = lane_change_geometry(spec, vd.outline_width)
-    lead_in, lead_out = float(spec.get("lead_in", 25.0)), float(spec.get("lead_out", 30.0))
+    lead_in, lead_out = spec["lead_in"], spec["lead_out"]
     path = lane_change_path(geo, lead_in, lead_out)
     scale = (veh.L1H + veh.L2H) / 3.6
     fol = PathFollower(path=path, actuator=HydraulicSteer(cylinders=vd.cylinders, alpha=0.0),
-                       lookahead_min=float(spec.get("lookahead_min", 4.0)) * scale,
-                       lookahead_time=float(spec.get("lookahead_time", 0.6)))
+                       lookahead_min=spec["lookahead_min"] * scale, lookahead_time=spec["lookahead_time"])
     model = Model(veh, ter, SpeedHold(speed=vs), fol, slope=slope, events=(LiftOff(terminal=False),))
     t_end = (path.length - 5.0) / vs
-    res = simulate(model, t_end, method=spec.get("method", "ros23"), dt=float(spec.get("dt", 0.02)),
-                   x0={"x1": -lead_in})
+    res = simulate(model, t_end, method=spec["method"], dt=spec["dt"], x0={"x1": -lead_in})
     out = ManeuverResult("double-lane-change", run=res)
     edges, lanes = geo["edges"], geo["lanes"]
     body = _corners(res, veh, vd.outline_length, 0.5 * vd.outline_width)
@@ -332,6 +340,9 @@ def double_lane_change(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: Veh
     out.add("peak_hydraulic_power", float(np.max(res["hydraulic_power"])), "W",
             f"pump p_r Q = {vd.cylinders.relief_pressure * vd.cylinders.pump_flow:.4g} W")
     out.add("min_load_margin", float(np.min(res["load_margin"])), "", "< 0: lift-off")
+    _steady_rows(out, res, res.time >= res.time[-1] - RUN_OUT, f"the last {RUN_OUT:g} s of the run-out",
+                 (("v1x", "speed", "m/s"), ("w1", "yaw_rate", "rad/s"), ("alpha", "articulation", "rad"),
+                  ("M", "steer_moment", "N m"), ("cross_track", "cross_track", "m")))
     out.extra.update(geo=geo, path=path, body=body)
     return out
 
@@ -360,12 +371,10 @@ def _bisect(held: Any, lo: float, hi: float, tol: float) -> tuple[float, Any]:
 def side_slope(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleData, slope: Slope | None,
                speed: float | None = None) -> ManeuverResult:
     """Largest cross slope held along the contour without lift-off or drift beyond the limit."""
-    v.check_keys("side-slope", spec, {"kind", "description", "distance", "drift_limit", "tolerance", "dt", "method"})
     if slope is not None and not slope.is_level:
         raise ConfigError("side-slope: the manoeuvre searches the cross slope itself; give no slope")
     vs = vd.speeds["traverse_speed"] if speed is None else speed
-    dist = float(spec.get("distance", 40.0))
-    limit = float(spec.get("drift_limit", 0.5))
+    dist, limit = spec["distance"], spec["drift_limit"]
     path = ReferencePath.from_segments([Straight(dist + 20.0)], spacing=0.5)
     out = ManeuverResult("side-slope")
     h = max(veh.h1c, veh.h2c)
@@ -376,7 +385,7 @@ def side_slope(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleData
         fol = PathFollower(path=path, actuator=HydraulicSteer(cylinders=vd.cylinders, alpha=0.0))
         model = Model(veh, ter, SpeedHold(speed=vs), fol, slope=Slope.from_grade_cross(cross=c),
                       events=(LiftOff(),))
-        res = simulate(model, dist / vs, method=spec.get("method", "ros23"), dt=float(spec.get("dt", 0.1)))
+        res = simulate(model, dist / vs, method=spec["method"], dt=spec["dt"])
         drift = float(np.max(np.abs(res["cross_track"])))
         lifted = any(e.name == "lift-off" for e in res.events)
         ok = (not lifted) and drift <= limit and res.status == "completed"
@@ -386,7 +395,7 @@ def side_slope(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleData
         return ok, res
 
     c_best, res = _bisect(held, 0.0, min(max(c_slide if math.isfinite(c_slide) else 0.0, c_lift) + 0.05, 1.3),
-                          float(spec.get("tolerance", 0.002)))
+                          spec["tolerance"])
     out.run = res
     out.add("largest_cross_slope", c_best, "rad", f"{100 * math.tan(c_best):.1f} % held over {dist:g} m at {vs:g} m/s")
     out.add("largest_cross_slope_percent", 100 * math.tan(c_best), "%", "")
@@ -395,23 +404,24 @@ def side_slope(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleData
     out.add("closed_form_lift_off", c_lift, "rad", f"tan c = B / (2 h), h = {h:g} m (static)")
     out.add("limited_by", "lift-off" if c_lift < c_slide else "sliding", "", "the smaller closed form")
     out.add("runs", len(out.trials), "", "bisection")
+    if res is not None:
+        _steady_rows(out, res, res.time >= 0.5 * res.time[-1], "the second half of the last run held",
+                     (("v1x", "speed", "m/s"), ("alpha", "articulation", "rad"), ("M", "steer_moment", "N m"),
+                      ("cross_track", "cross_track", "m")))
     return out
 
 
 def grade_climb(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleData, slope: Slope | None,
                 speed: float | None = None) -> ManeuverResult:
     """Largest grade climbed at a held speed, the thrust limited by adhesion and power."""
-    v.check_keys("grade-climb", spec, {"kind", "description", "distance", "speed_loss", "tolerance", "dt", "method",
-                                       "traction_coefficient"})
     if slope is not None and not slope.is_level:
         raise ConfigError("grade-climb: the manoeuvre searches the grade itself; give no slope")
     if ter.core_kind is None:
         raise ConfigError("grade-climb: needs a built-in terrain (its coefficients set the adhesion)")
     vs = vd.speeds["climb_speed"] if speed is None else speed
-    mu_t = float(spec.get("traction_coefficient", ter.coefficients[0]))
+    mu_t = ter.coefficients[0] if spec["traction_coefficient"] is None else spec["traction_coefficient"]
     c_lon = ter.coefficients[1]
-    dist = float(spec.get("distance", 20.0))
-    loss = float(spec.get("speed_loss", 0.05))
+    dist, loss = spec["distance"], spec["speed_loss"]
     mass = veh.m1 + veh.m2
     g = STANDARD_GRAVITY
     power = vd.track_power
@@ -428,7 +438,7 @@ def grade_climb(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleDat
         need = min(cap, mass * g * (math.sin(b) + c_lon * math.cos(b)))
         ff = drive.feedforward_thrust(veh, ter, g * math.cos(b))
         x0 = {"speed_error_integral": (need - ff) / drive.gains(veh)[1]}
-        res = simulate(model, dist / vs, method=spec.get("method", "ros23"), dt=float(spec.get("dt", 0.1)), x0=x0)
+        res = simulate(model, dist / vs, method=spec["method"], dt=spec["dt"], x0=x0)
         lifted = any(e.name == "lift-off" for e in res.events)
         v_end = float(res["v1x"][-1])
         ok = (not lifted) and v_end >= (1 - loss) * vs and res.status == "completed"
@@ -444,7 +454,7 @@ def grade_climb(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleDat
         b_pow = math.asin(k) - math.atan(c_lon) if k < 1 else math.pi / 2
     b_lift = min(_pitch_lift_off_grade(veh, ter, u) for u in (0, 1))
     b_lift_joint = _pitch_lift_off_with_joint(veh, ter)
-    b_best, res = _bisect(held, 0.0, min(min(b_adh, b_pow, b_lift) + 0.05, 1.3), float(spec.get("tolerance", 0.002)))
+    b_best, res = _bisect(held, 0.0, min(min(b_adh, b_pow, b_lift) + 0.05, 1.3), spec["tolerance"])
     out.run = res
     out.add("largest_grade", b_best, "rad", f"{100 * math.tan(b_best):.1f} % at {vs:g} m/s over {dist:g} m")
     out.add("largest_grade_percent", 100 * math.tan(b_best), "%", "")
@@ -457,6 +467,9 @@ def grade_climb(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleDat
     out.add("limited_by", min((b_adh, "adhesion"), (b_pow, "power"), (b_lift_joint, "pitch lift-off"))[1], "",
             "the smallest closed form")
     out.add("runs", len(out.trials), "", "bisection")
+    if res is not None:
+        _steady_rows(out, res, res.time >= 0.5 * res.time[-1], "the second half of the last run held",
+                     (("v1x", "speed", "m/s"), ("alpha", "articulation", "rad")))
     return out
 
 
