@@ -103,3 +103,141 @@ def test_maneuver_command_writes_table_run_and_figure_on_both_presets_and_a_slop
     assert main(["maneuver", "nope", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "maneuver 'nope'" in err[0]
+
+
+# ---------------------------------------------------------------- steadiness of the recorded part
+
+
+def test_steady_circle_is_steady_and_holds_the_steady_solvers_moment():
+    """Default band (2e-5 m/s), the shipped file: every spread over the recorded lap below 2 % of its
+    mean, and the mean steer moment and yaw rate are those of the steady-turn solver (zero accelerations)."""
+    res = mv.run_maneuver("steady-circle", BV, FirmGround())
+    vd = mv.vehicle_data(BV)
+    st = steady_turn(BV, FirmGround(), vd.cylinders.articulation_limit, vd.speeds["circle_speed"])
+    assert res.value("steady") is True
+    for q in ("yaw_rate", "steer_moment", "speed", "articulation"):
+        assert res.value(f"{q}_spread") < 0.02 * abs(res.value(f"{q}_mean")), q
+    assert res.value("steer_moment_mean") == pytest.approx(st.steer_moment, rel=1e-4)
+    # the lock holds alpha 1e-6 rad beyond the limit (the valve opening that carries the mean moment)
+    assert res.value("yaw_rate_mean") == pytest.approx(st.yaw_rate, rel=1e-5)
+    assert res.value("oil") == "incompressible"
+
+
+def _circle_file(tmp_path, **fields):
+    f = tmp_path / "circle.toml"
+    f.write_text('kind = "steady-circle"\n' + "".join(f"{k} = {str(v).lower()}\n" for k, v in fields.items()))
+    return f
+
+
+@pytest.mark.parametrize("fields, flagged", [({"compressible": True}, "yaw_rate"),
+                                             ({"settle_time": 0.0}, "yaw_rate")],
+                         ids=["compressible-servo-hunts", "no-settling"])
+def test_an_unsteady_circle_is_flagged_and_the_command_exits_0(fields, flagged, tmp_path, capsys):
+    """The check can fail: the servo on compressible oil hunts at 8.7 Hz (docs/maneuvers.md), and a
+    record that starts at t = 0 holds the start (rolling without slip) settling into the slipping turn."""
+    f = _circle_file(tmp_path, **fields)
+    res = mv.run_maneuver(f, BV, FirmGround())
+    assert res.value("steady") is False
+    note = dict((m, n) for m, _, _, n in res.rows)["steady"]
+    assert note.startswith("not steady") and flagged in note
+    assert res.value(f"{flagged}_spread") > 0.02 * abs(res.value(f"{flagged}_mean"))
+    assert main(["maneuver", str(f), "--out", str(tmp_path / "o")]) == 0
+    err = capsys.readouterr().err
+    assert "steady: False" in err and "not steady" in err
+    table = (tmp_path / "o" / "circle.csv").read_text()
+    assert "steady,False" in table and "yaw_rate_spread" in table
+
+
+def test_steadiness_bound_on_series_of_known_spread():
+    """A sine of amplitude a about a mean m has the spread 2 a: steady while 2 a <= 2 % |m|; a quantity
+    with a zero mean is held to its floor."""
+    from atvsim.analysis.maneuverspec import STEADY_FLOOR, steadiness
+
+    t = np.linspace(0.0, 10.0, 1001)
+
+    def rows(m, a, key="w1"):
+        return steadiness({key: m + a * np.sin(2 * math.pi * t)}, np.ones_like(t, bool), [(key, "q", "rad/s")], "all")
+
+    r, ok = rows(0.15, 0.0099 * 0.15)  # spread 1.98 % of the mean (the sine's peaks lie on the grid)
+    assert ok and dict((m, v) for m, v, _, _ in r)["q_spread"] == pytest.approx(2 * 0.0099 * 0.15, rel=1e-12)
+    assert not rows(0.15, 0.0101 * 0.15)[1]  # spread 2.02 %
+    assert not rows(-0.15, 0.0101 * 0.15)[1]  # |mean|
+    assert rows(0.0, 0.4 * STEADY_FLOOR["M"], "M")[1] and not rows(0.0, 0.6 * STEADY_FLOOR["M"], "M")[1]
+    assert not steadiness({"w1": t}, t > 20.0, [("w1", "q", "")], "none")[1]  # an empty part is not steady
+
+
+# ---------------------------------------------------------------- why the circle runs on incompressible oil
+
+
+def _hydraulic_circle(gain):
+    """The bv206-class on its compressible hydraulic servo at the articulation limit, at the steady turn of
+    the solver (alpha at the reference: the valve closed; the line pressures carry the solver's moment with
+    1.47 MPa on line 2), and the Jacobian of the right-hand side over the states but the pose: one-sided in
+    alpha (the valve law has a kink at u = 0; below the reference u > 0), central elsewhere."""
+    from atvsim import HydraulicSteer, Model, SpeedHold
+    from atvsim.core import state as S
+
+    vd = mv.vehicle_data(BV)
+    cyl, amax, drive = vd.cylinders, vd.cylinders.articulation_limit, SpeedHold(speed=1.0)
+    model = Model(BV, FirmGround(), drive, HydraulicSteer(cylinders=cyl, alpha=amax, gain=gain))
+    st = steady_turn(BV, FirmGround(), amax, 1.0, rule=drive.split)
+    names = model.core_state_names
+    x = model.initial_state()
+    x[:S.N_STATE] = 0.0
+    x[S.ALPHA], x[S.V1X], x[S.V1Y], x[S.W1] = amax, 1.0, st.v1y, st.yaw_rate
+    x[S.SPEED_ERROR_INTEGRAL] = (sum(st.thrusts) - drive.feedforward_thrust(BV, FirmGround(), model.gravity)) \
+        / drive.gains(BV)[1]
+    d1, d2 = cyl.displacements(amax)
+    p2 = 1.47e6
+    k = names.index("p1_rel")
+    x[k], x[k + 1] = (st.steer_moment + p2 * d2) / d1 / cyl.relief_pressure, p2 / cyl.relief_pressure
+    keep = [i for i, n in enumerate(names) if n not in ("x1", "y1", "theta1")]
+    f0 = model.rhs(0.0, x)
+    assert np.max(np.abs(f0[keep])) < 1e-10  # an equilibrium
+    A = np.zeros((len(keep), len(keep)))
+    for jj, j in enumerate(keep):
+        h = 1e-8 if names[j].endswith("_rel") else 1e-7
+        e = np.zeros_like(x)
+        e[j] = h
+        if names[j] == "alpha":
+            col = (3 * f0 - 4 * model.rhs(0.0, x - e) + model.rhs(0.0, x - 2 * e)) / (2 * h)
+        else:
+            col = (model.rhs(0.0, x + e) - model.rhs(0.0, x - e)) / (2 * h)
+        A[:, jj] = col[keep]
+    ev = np.linalg.eigvals(A)
+    return model, max((z for z in ev if z.imag > 1.0), key=lambda z: z.real)
+
+
+def test_the_compressible_servo_drives_the_hydraulic_mode_unstable():
+    """docs/maneuvers.md: the oil stiffness against the units' yaw inertias is a mode at 8.7 Hz that the
+    ground damps by zeta = 0.36 %; the servo's flow (K Q / D per rad of error) pumps it: unstable at the
+    default K = 4 1/rad, stable below about 0.5 1/rad. The time run hunts at the frequency of the pair."""
+    from atvsim import simulate
+
+    model, z4 = _hydraulic_circle(4.0)
+    _, z_small = _hydraulic_circle(0.25)
+    _, z0 = _hydraulic_circle(1e-6)
+    assert z4.real > 1.0 and z_small.real < -0.05 and z0.real < z_small.real
+    assert 0.002 < -z0.real / abs(z0) < 0.006  # the ground's damping ratio alone
+    res = simulate(model, 40.0, method="ros23", dt=0.005)
+    late = res.time > 20.0
+    m = res["M"][late] - np.mean(res["M"][late])
+    f = np.fft.rfftfreq(m.size, 0.005)[1:][np.argmax(np.abs(np.fft.rfft(m * np.hanning(m.size)))[1:])]
+    assert f == pytest.approx(z4.imag / (2 * math.pi), rel=0.01)
+    assert np.ptp(res["w1"][late]) > 0.1 * np.mean(res["w1"][late])  # the hunt: +-9 % in yaw rate
+
+
+def test_the_mechanical_circle_stays_on_the_steady_solvers_state():
+    """The steady-turn solver's circle, run in time without the hydraulics (alpha prescribed, the solver's
+    thrusts held), stays on the solver's state over 20 s: the vehicle's motion on the ground at the
+    articulation limit is steady; what hunts is the articulation on the oil (the test above)."""
+    from atvsim import Model, PrescribedSteer, ThrustDrive, simulate
+
+    st = steady_turn(BV, FirmGround(), 0.6, 1.0)
+    fl, fr, rl, rr = st.thrusts
+    drive = ThrustDrive(front_left=fl, front_right=fr, rear_left=rl, rear_right=rr)
+    res = simulate(Model(BV, FirmGround(), drive, PrescribedSteer(alpha=0.6)), 20.0, dt=0.5, rtol=1e-10, atol=1e-12,
+                   x0={"alpha": 0.6, "v1x": 1.0, "v1y": st.v1y, "w1": st.yaw_rate})
+    for key, ref in (("v1x", 1.0), ("v1y", st.v1y), ("w1", st.yaw_rate)):
+        assert np.max(np.abs(res[key] - ref)) < 1e-6, key
+    assert np.max(np.abs(res["M"] - st.steer_moment)) < 1e-3

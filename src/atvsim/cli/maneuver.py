@@ -70,9 +70,10 @@ def cmd_maneuver(args: argparse.Namespace) -> int:
     if res.trials:
         write_text_atomic(names["-trials.csv"], res.trials_csv(), force=args.force)
     _figure(res, veh, names[".png"], args.force)
-    for metric, value, unit, _ in res.rows:
+    for metric, value, unit, note in res.rows:
         shown = f"{value:.6g}" if isinstance(value, float) else str(value)
-        print(f"{metric}: {shown} {unit}".rstrip(), file=sys.stderr)
+        extra = f" ({note})" if metric == "steady" and value is not True else ""
+        print(f"{metric}: {shown} {unit}".rstrip() + extra, file=sys.stderr)
     print(f"wrote {', '.join(str(p) for p in names.values() if p.exists())}", file=sys.stderr)
     return 0
 
