@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from typing import Any
 
@@ -41,6 +42,10 @@ def register(sub: Any) -> None:
     st.add_argument("--formulation", choices=FORMULATIONS, default="consistent",
                     help="consistent Newton-Euler (default) or the paper's (26)-(33) as printed")
     st.add_argument("--format", choices=("csv", "json"), default="csv", help="csv (default) or json (docs: the JSON layout)")
+    st.add_argument("--hold", type=float, metavar="SECONDS",
+                    help="check each steady state by a time run of SECONDS from it, its inputs held: adds the "
+                    "columns hold_drift (largest drift of v1x, v1y, w1 (L1H + L2H), relative to the speed) and "
+                    "held (drift <= 1e-6)")
     st.add_argument("--plot", help="PNG file: radii with slip vs kinematic, and steer moment")
     st.add_argument("--force", action="store_true", help="overwrite an existing plot")
     st.set_defaults(func=cmd_steady)
@@ -73,7 +78,11 @@ def cmd_steady(args: argparse.Namespace) -> int:
         rule = parse_rule(args.rule)
     if args.plot:
         check_writable(args.plot, force=args.force)
+    if args.hold is not None and not (math.isfinite(args.hold) and 0 < args.hold <= 1e3):
+        raise ConfigError(f"--hold {args.hold!r}: expected a duration in (0, 1000] s")
     table = steady_sweep(veh, terrain, alpha_grid(args.alpha), speeds, rule=rule, formulation=args.formulation)
+    if args.hold is not None:
+        _hold(table, veh, terrain, args.hold, args.formulation)
     write_table(sys.stdout, table, args.format, command="steady", reasons=REASONS)
     bad = table[~table.converged]
     for _, r in bad.iterrows():
@@ -90,3 +99,18 @@ def cmd_steady(args: argparse.Namespace) -> int:
         save_png(fig, args.plot, dpi=200, force=args.force)
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0
+
+
+def _hold(table: Any, veh: Any, terrain: Any, seconds: float, formulation: str) -> None:
+    """Add the columns hold_drift and held (`atvsim.analysis.steadyhold`) and print one summary line."""
+    from ..analysis.steadyhold import HOLD_BOUND, hold_drift
+
+    drift = [hold_drift(veh, terrain, r, seconds, formulation=formulation) if r.converged else math.nan
+             for _, r in table.iterrows()]
+    table["hold_drift"] = drift
+    table["held"] = [bool(d <= HOLD_BOUND) for d in drift]
+    bad = table[table.converged & ~table.held]
+    shown = ", ".join(f"alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s" for _, r in bad.head(3).iterrows())
+    print(f"held {int(table.held.sum())} of {int(table.converged.sum())} steady states over {seconds:g} s "
+          f"(drift <= {HOLD_BOUND:g})" + (f"; not steady: {shown}" + (", ..." if len(bad) > 3 else "")
+                                         if len(bad) else ""), file=sys.stderr)
