@@ -100,6 +100,11 @@ def test_maneuver_command_writes_table_run_and_figure_on_both_presets_and_a_slop
     assert main(["maneuver", "grade-climb", "--grade", "0.1", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "searches the slope itself" in err[0]
+    for name in ("steady-circle", "side-slope"):  # the run's length is named by the fields it comes from
+        assert main(["maneuver", name, "--speed", "1e-6", "--out", str(out)]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "speed 1e-06 m/s" in err[0] and "t_end" not in err[0]
+        assert ("settle_time" if name == "steady-circle" else "distance") in err[0]
     assert main(["maneuver", "nope", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "maneuver 'nope'" in err[0]

@@ -126,7 +126,7 @@ def load_maneuver(name: str | os.PathLike[str]) -> dict[str, Any]:
         raise ConfigError(f"maneuver {s!r}: expected one of {', '.join(MANEUVERS)} or a .toml file")
     if data.get("kind") not in MANEUVERS:
         raise ConfigError(f"maneuver {s}: kind = {v.show(data.get('kind'))}: expected one of {', '.join(MANEUVERS)}")
-    return check_spec(s, data)
+    return {**check_spec(s, data), "file": s}
 
 
 def vehicle_data(vehicle: Vehicle, steering: str | Cylinders | None = None) -> VehicleData:
@@ -198,6 +198,20 @@ def turning_diameters(res: TimeResponse, veh: Vehicle, vd: VehicleData, centre: 
     return d_t, max(d_t, d_w)
 
 
+#: Most output rows a manoeuvre's run may ask for (its length over its output interval).
+MAX_ROWS = 200_000
+
+
+def _run_time(spec: dict[str, Any], t_end: float, how: str) -> float:
+    """``t_end`` (s), checked before the run: at most `MAX_ROWS` output rows of the file's ``dt``; ``how`` names
+    the fields it comes from."""
+    dt = spec["dt"]
+    if not t_end / dt <= MAX_ROWS:
+        raise ConfigError(f"maneuver {spec.get('file', spec['kind'])}: {how} = {t_end:.4g} s, {t_end / dt:.3g} output rows of dt = {dt:g} s; "
+                          f"at most {MAX_ROWS}: raise the speed or dt, or shorten the run")
+    return t_end
+
+
 def _slope_note(slope: Slope | None) -> str:
     if slope is None or slope.is_level:
         return "level ground"
@@ -216,7 +230,8 @@ def steady_circle(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleD
     vs = vd.speeds["circle_speed"] if speed is None else speed
     r_kin = (veh.L1H * math.cos(amax) + veh.L2H) / math.sin(amax)
     settle = spec["settle_time"]
-    t_end = settle + spec["laps"] * 2 * math.pi * r_kin / vs
+    t_end = _run_time(spec, settle + spec["laps"] * 2 * math.pi * r_kin / vs,
+                      f"settle_time {settle:g} s + laps {spec['laps']:g} x 2 pi {r_kin:.4g} m / speed {vs:g} m/s")
     steer = HydraulicSteer(cylinders=cyl, alpha=amax, gain=spec["gain"], compressible=spec["compressible"])
     model = Model(veh, ter, SpeedHold(speed=vs), steer, slope=slope, events=(LiftOff(terminal=False),))
     res = simulate(model, t_end, method=spec["method"], dt=spec["dt"])
@@ -309,7 +324,8 @@ def double_lane_change(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: Veh
     fol = PathFollower(path=path, actuator=HydraulicSteer(cylinders=vd.cylinders, alpha=0.0),
                        lookahead_min=spec["lookahead_min"] * scale, lookahead_time=spec["lookahead_time"])
     model = Model(veh, ter, SpeedHold(speed=vs), fol, slope=slope, events=(LiftOff(terminal=False),))
-    t_end = (path.length - 5.0) / vs
+    t_end = _run_time(spec, (path.length - 5.0) / vs, f"(lead_in {lead_in:g} m + sections "
+                      f"{geo['edges'][-1]:g} m + lead_out {lead_out:g} m - 5 m) / speed {vs:g} m/s")
     res = simulate(model, t_end, method=spec["method"], dt=spec["dt"], x0={"x1": -lead_in})
     out = ManeuverResult("double-lane-change", run=res)
     edges, lanes = geo["edges"], geo["lanes"]
@@ -375,6 +391,7 @@ def side_slope(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleData
         raise ConfigError("side-slope: the manoeuvre searches the cross slope itself; give no slope")
     vs = vd.speeds["traverse_speed"] if speed is None else speed
     dist, limit = spec["distance"], spec["drift_limit"]
+    _run_time(spec, dist / vs, f"distance {dist:g} m / speed {vs:g} m/s")
     path = ReferencePath.from_segments([Straight(dist + 20.0)], spacing=0.5)
     out = ManeuverResult("side-slope")
     h = max(veh.h1c, veh.h2c)
@@ -422,6 +439,7 @@ def grade_climb(spec: dict[str, Any], veh: Vehicle, ter: Terrain, vd: VehicleDat
     mu_t = ter.coefficients[0] if spec["traction_coefficient"] is None else spec["traction_coefficient"]
     c_lon = ter.coefficients[1]
     dist, loss = spec["distance"], spec["speed_loss"]
+    _run_time(spec, dist / vs, f"distance {dist:g} m / speed {vs:g} m/s")
     mass = veh.m1 + veh.m2
     g = STANDARD_GRAVITY
     power = vd.track_power
