@@ -174,7 +174,7 @@ def test_steadiness_bound_on_series_of_known_spread():
 # ---------------------------------------------------------------- why the circle runs on incompressible oil
 
 
-def _hydraulic_circle(gain):
+def _hydraulic_circle(gain, ground=None, alpha=None, speed=1.0, leak=0.0):
     """The bv206-class on its compressible hydraulic servo at the articulation limit, at the steady turn of
     the solver (alpha at the reference: the valve closed; the line pressures carry the solver's moment with
     1.47 MPa on line 2), and the Jacobian of the right-hand side over the states but the pose: one-sided in
@@ -183,14 +183,16 @@ def _hydraulic_circle(gain):
     from atvsim.core import state as S
 
     vd = mv.vehicle_data(BV)
-    cyl, amax, drive = vd.cylinders, vd.cylinders.articulation_limit, SpeedHold(speed=1.0)
-    model = Model(BV, FirmGround(), drive, HydraulicSteer(cylinders=cyl, alpha=amax, gain=gain))
-    st = steady_turn(BV, FirmGround(), amax, 1.0, rule=drive.split)
+    ground = FirmGround() if ground is None else ground
+    cyl, drive = vd.cylinders, SpeedHold(speed=speed)
+    amax = cyl.articulation_limit if alpha is None else alpha
+    model = Model(BV, ground, drive, HydraulicSteer(cylinders=cyl, alpha=amax, gain=gain))
+    st = steady_turn(BV, ground, amax, speed, rule=drive.split)
     names = model.core_state_names
     x = model.initial_state()
     x[:S.N_STATE] = 0.0
-    x[S.ALPHA], x[S.V1X], x[S.V1Y], x[S.W1] = amax, 1.0, st.v1y, st.yaw_rate
-    x[S.SPEED_ERROR_INTEGRAL] = (sum(st.thrusts) - drive.feedforward_thrust(BV, FirmGround(), model.gravity)) \
+    x[S.ALPHA], x[S.V1X], x[S.V1Y], x[S.W1] = amax, speed, st.v1y, st.yaw_rate
+    x[S.SPEED_ERROR_INTEGRAL] = (sum(st.thrusts) - drive.feedforward_thrust(BV, ground, model.gravity)) \
         / drive.gains(BV)[1]
     d1, d2 = cyl.displacements(amax)
     p2 = 1.47e6
@@ -209,6 +211,15 @@ def _hydraulic_circle(gain):
         else:
             col = (model.rhs(0.0, x + e) - model.rhs(0.0, x - e)) / (2 * h)
         A[:, jj] = col[keep]
+    if leak:  # a laminar leakage between the lines, m^3/(s Pa), added to the pressure rows
+        from atvsim.core import hydraulics as hy
+
+        v1, v2 = hy.line_volumes(*cyl.front_mount, *cyl.rear_mount, cyl.piston_area, cyl.annulus_area, amax,
+                                 cyl.line_volume)
+        i = [names[j] for j in keep].index("p1_rel")
+        for r, vol, sign in ((i, v1, -1.0), (i + 1, v2, 1.0)):
+            A[r, i] += sign * cyl.bulk_modulus / vol * leak
+            A[r, i + 1] -= sign * cyl.bulk_modulus / vol * leak
     ev = np.linalg.eigvals(A)
     return model, max((z for z in ev if z.imag > 1.0), key=lambda z: z.real)
 
@@ -230,6 +241,31 @@ def test_the_compressible_servo_drives_the_hydraulic_mode_unstable():
     f = np.fft.rfftfreq(m.size, 0.005)[1:][np.argmax(np.abs(np.fft.rfft(m * np.hanning(m.size)))[1:])]
     assert f == pytest.approx(z4.imag / (2 * math.pi), rel=0.01)
     assert np.ptp(res["w1"][late]) > 0.1 * np.mean(res["w1"][late])  # the hunt: +-9 % in yaw rate
+
+
+@pytest.mark.parametrize("gain, kwargs, real", [
+    (1e-6, {}, -0.20), (0.5, {}, 0.01), (1.0, {}, 0.22), (2.0, {}, 0.63), (4.0, {}, 1.46), (8.0, {}, 3.08),
+    (4.0, {"ground": FirmGround(regularisation_speed=2e-4)}, 1.43),
+    (4.0, {"ground": FirmGround(regularisation_speed=2e-3)}, 1.15),
+    (4.0, {"ground": FirmGround(regularisation_speed=2e-2)}, -0.52),
+    (4.0, {"alpha": 0.3}, 1.34), (4.0, {"alpha": 0.45}, 1.40), (4.0, {"speed": 0.5}, 1.46), (4.0, {"speed": 3.0}, 1.44),
+    (4.0, {"ground": "soft"}, 0.24)], ids=lambda x: str(x) if not isinstance(x, dict) else "-".join(map(str, x)))
+def test_the_hydraulic_modes_real_parts_quoted_in_the_docs(gain, kwargs, real):
+    """docs/maneuvers.md, "Why the circle runs on incompressible oil": the numbers of its table and text."""
+    from atvsim.model.terrain import load_terrain
+
+    kw = {k: (load_terrain(x) if x == "soft" else x) for k, x in kwargs.items()}
+    _, z = _hydraulic_circle(gain, **kw)
+    assert z.real == pytest.approx(real, abs=0.006)
+
+
+def test_a_leakage_that_would_damp_the_mode_is_15_percent_of_the_pump_flow():
+    """docs/maneuvers.md: a leakage between the lines of 1e-11 m^3/(s Pa) (6 L/min at 10 MPa, 15 % of the
+    40 L/min pump) damps the mode to 13 % at K = 4; a tenth of it leaves it unstable."""
+    _, z = _hydraulic_circle(4.0, leak=1e-11)
+    assert -z.real / abs(z) == pytest.approx(0.13, abs=0.005)
+    assert _hydraulic_circle(4.0, leak=1e-12)[1].real > 0
+    assert 1e-11 * 10e6 * 60e3 == pytest.approx(6.0) and 6.0 / 40.0 == pytest.approx(0.15)
 
 
 def test_the_mechanical_circle_stays_on_the_steady_solvers_state():
