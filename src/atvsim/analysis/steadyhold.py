@@ -38,8 +38,10 @@ def hold_drift(vehicle: Vehicle, terrain: Terrain, row: Mapping[str, Any], durat
 
     Parameters
     ----------
-    vehicle, terrain : Vehicle, Terrain
-        Those the steady state was solved for.
+    vehicle : Vehicle
+        The vehicle the steady state was solved for.
+    terrain : Terrain
+        Its terrain.
     row : mapping
         A converged row of `atvsim.analysis.steady.steady_sweep` (columns ``alpha_rad``,
         ``speed_m_s``, ``v1y_m_s``, ``yaw_rate_rad_s``, the thrusts ``F11d_N``.., on a soil the
