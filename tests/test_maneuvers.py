@@ -268,6 +268,21 @@ def test_a_leakage_that_would_damp_the_mode_is_15_percent_of_the_pump_flow():
     assert 1e-11 * 10e6 * 60e3 == pytest.approx(6.0) and 6.0 / 40.0 == pytest.approx(0.15)
 
 
+def test_the_servo_hunts_following_a_12_m_circle_too():
+    """docs/maneuvers.md: pure pursuit of a 12 m circle at 3 m/s on the compressible servo (K = 4) hunts."""
+    from atvsim import HydraulicSteer, Model, PathFollower, SpeedHold, simulate
+    from atvsim.model.paths import ReferencePath
+
+    th = np.linspace(0.0, 6 * math.pi, 6000)
+    path = ReferencePath(12.0 * np.sin(th), 12.0 * (1 - np.cos(th)), name="circle-12m")
+    fol = PathFollower(path=path, actuator=HydraulicSteer(cylinders=mv.vehicle_data(BV).cylinders, alpha=0.0))
+    res = simulate(Model(BV, FirmGround(), SpeedHold(speed=3.0), fol), 35.0, method="ros23", dt=0.01)
+    late = res.time >= 30.0
+    w = res["w1"][late]
+    assert np.ptp(w) > 0.35 * np.mean(w)  # +-20 %
+    assert np.min(res["M"][late]) < -8e3 and np.max(res["M"][late]) > 8e3
+
+
 def test_the_mechanical_circle_stays_on_the_steady_solvers_state():
     """The steady-turn solver's circle, run in time without the hydraulics (alpha prescribed, the solver's
     thrusts held), stays on the solver's state over 20 s: the vehicle's motion on the ground at the
