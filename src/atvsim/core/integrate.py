@@ -68,10 +68,10 @@ from . import state as S
 from ._jit import as_readonly, as_writable, borrow, inline, jit, keep_alive, numba_threads
 from .events import (any_crossed, before_start, event_active, event_direction, event_values, point_events,
                      step_events)
-from .runinfo import (FAIL_MAX_STEPS, FAIL_NONE, FAIL_NONFINITE, FAIL_SINGULAR, FAIL_STEP_SIZE, INFO_ENERGY,
-                      INFO_EVENT, INFO_FAIL, INFO_FAIL_INDEX, INFO_H, INFO_MAX_ABS_M, INFO_MIN_MARGIN,
-                      INFO_N_EVENTS, INFO_N_OUT, INFO_NFEV, INFO_NREJECT, INFO_NSTEPS, INFO_SIZE, INFO_STATUS,
-                      INFO_T, STATUS_COMPLETED, STATUS_EVENT, STATUS_FAILED)
+from .runinfo import (FAIL_MAX_STEPS, FAIL_NONE, FAIL_NONFINITE, FAIL_SINGULAR, FAIL_STEP_BUDGET, FAIL_STEP_SIZE,
+                      INFO_ENERGY, INFO_EVENT, INFO_FAIL, INFO_FAIL_INDEX, INFO_H, INFO_MAX_ABS_M, INFO_MEAN_H,
+                      INFO_MIN_MARGIN, INFO_N_EVENTS, INFO_N_OUT, INFO_NEED, INFO_NFEV, INFO_NREJECT, INFO_NSTEPS,
+                      INFO_SIZE, INFO_STATUS, INFO_T, STATUS_COMPLETED, STATUS_EVENT, STATUS_FAILED)
 from .steppers import (DENSE_ROWS, ORDER_DOPRI5, ORDER_RK4, ORDER_ROS4, ORDER_ROS23, borrow_work, dense_eval,
                        evaluate, new_work, stage_time, step_dopri5, step_rk4, step_ros4, step_ros23)
 from .summary import (ACC_ENERGY, ACC_MAX_ABS_M, ACC_MIN_MARGIN, ACC_SIZE, summary_advance, summary_restart,
@@ -81,9 +81,9 @@ __all__ = [
     "METHOD_RK4", "METHOD_DOPRI5", "METHOD_ROS23", "METHOD_ROS4", "integrate", "integrate_batch",
     "integrate_rk4", "integrate_dopri5", "integrate_ros23", "integrate_ros4",
     "STATUS_COMPLETED", "STATUS_EVENT", "STATUS_FAILED", "FAIL_NONE", "FAIL_NONFINITE", "FAIL_SINGULAR",
-    "FAIL_MAX_STEPS", "FAIL_STEP_SIZE", "INFO_STATUS", "INFO_T", "INFO_H", "INFO_FAIL", "INFO_FAIL_INDEX",
-    "INFO_NFEV", "INFO_NSTEPS", "INFO_NREJECT", "INFO_N_OUT", "INFO_EVENT", "INFO_N_EVENTS", "INFO_MAX_ABS_M",
-    "INFO_MIN_MARGIN", "INFO_ENERGY", "INFO_SIZE",
+    "FAIL_MAX_STEPS", "FAIL_STEP_SIZE", "FAIL_STEP_BUDGET", "INFO_STATUS", "INFO_T", "INFO_H", "INFO_FAIL",
+    "INFO_FAIL_INDEX", "INFO_NFEV", "INFO_NSTEPS", "INFO_NREJECT", "INFO_N_OUT", "INFO_EVENT", "INFO_N_EVENTS",
+    "INFO_MAX_ABS_M", "INFO_MIN_MARGIN", "INFO_ENERGY", "INFO_NEED", "INFO_MEAN_H", "INFO_SIZE",
 ]
 
 METHOD_RK4 = 0
@@ -96,6 +96,11 @@ FAC_MAX = 5.0
 FAC_MIN = 0.2
 #: Safety factor of the step-size rule.
 SAFETY = 0.9
+#: The step budget is checked every ``max_steps // BUDGET_WINDOWS`` accepted steps (at least
+#: `BUDGET_MIN_WINDOW`): a run stops early (FAIL_STEP_BUDGET) when, at the rate of each of the last
+#: two windows, it would need more than ``max_steps`` to reach ``t_end`` (so it could only fail, later).
+BUDGET_WINDOWS = 20
+BUDGET_MIN_WINDOW = 1000
 
 
 # ---------------------------------------------------------------- step controller
@@ -134,6 +139,14 @@ def step_after_accept(h, err, order, rejected_last):
 
 
 # ---------------------------------------------------------------- driver
+
+
+@inline
+def budget_need(nsteps, window, t, t_win, t_end):
+    """Steps a run would need to reach ``t_end`` at the rate of its last ``window`` steps (from ``t_win`` to ``t``)."""
+    if t <= t_win:
+        return math.inf
+    return nsteps + window * (t_end - t) / (t - t_win)
 
 
 @inline
@@ -248,6 +261,9 @@ def _driver(step, order, adaptive_method, name):
         seg = 0
         rejected = False
         fresh = True
+        window = max(max_steps // BUDGET_WINDOWS, BUDGET_MIN_WINDOW)
+        t_win = t
+        over = 0  # consecutive budget windows whose rate would exceed max_steps
         while seg <= nb and failed == FAIL_NONE and status == STATUS_COMPLETED:
             t_stop = stops[seg]
             if t >= t_stop:
@@ -278,6 +294,16 @@ def _driver(step, order, adaptive_method, name):
                     break
                 continue
             nsteps += 1
+            if adaptive and nsteps % window == 0:  # the step budget (BUDGET_WINDOWS)
+                need = budget_need(nsteps, window, tn, t_win, t_end)
+                over = over + 1 if need > max_steps else 0
+                if over >= 2:
+                    info[INFO_NEED] = need
+                    info[INFO_MEAN_H] = (tn - t_win) / window
+                    nsteps -= 1  # reported at this step's start (t, x), after the last output written
+                    failed = FAIL_STEP_BUDGET
+                    break
+                t_win = tn
             # -------------------------------------------- events in (t, tn]; wk.xe, wk.u, wk.z are at (tn, xn)
             k_term, t_term = -1, math.inf
             if has_events:

@@ -15,6 +15,7 @@ FAIL_NONFINITE = 1  #: a derivative is NaN or inf (INFO_FAIL_INDEX names the sta
 FAIL_SINGULAR = 2  #: the dynamics' linear system is singular
 FAIL_MAX_STEPS = 3  #: more than max_steps steps
 FAIL_STEP_SIZE = 4  #: the step fell below the smallest allowed
+FAIL_STEP_BUDGET = 5  #: at the rate of its recent steps the run would need more than max_steps (INFO_NEED)
 
 INFO_STATUS = 0
 INFO_T = 1  #: time reached (the event time for a terminal event), s
@@ -30,4 +31,6 @@ INFO_N_EVENTS = 10  #: rows of ev_out filled
 INFO_MAX_ABS_M = 11  #: largest |steer moment| over the accepted points, N m
 INFO_MIN_MARGIN = 12  #: smallest load margin over the accepted points
 INFO_ENERGY = 13  #: integral of the track power (trapezoid over the steps), J
-INFO_SIZE = 14
+INFO_NEED = 14  #: steps the run would need at its recent rate (FAIL_STEP_BUDGET), else 0
+INFO_MEAN_H = 15  #: mean step of the last budget window, s (FAIL_STEP_BUDGET), else 0
+INFO_SIZE = 16

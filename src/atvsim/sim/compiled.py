@@ -15,6 +15,8 @@ from typing import Any
 import numpy as np
 
 from ..core import integrate as ci
+from ..core import outputs as co
+from ..core import params as P
 from ..core import state as S
 from ..errors import ConfigError
 from ..model.events import event_by_id
@@ -23,11 +25,12 @@ from .options import METHODS, SolverOptions
 from .results import EventRecord
 from .runs import RawRun
 
-__all__ = ["run", "simulate", "failure_message", "FAIL_REASONS", "STATUS_NAMES", "event_records"]
+__all__ = ["run", "simulate", "failure_message", "band_cause", "FAIL_REASONS", "STATUS_NAMES", "event_records"]
 
 #: Failure reasons by core code.
 FAIL_REASONS = {ci.FAIL_NONFINITE: "non-finite derivative", ci.FAIL_SINGULAR: "singular dynamics matrix",
-                ci.FAIL_MAX_STEPS: "too many steps", ci.FAIL_STEP_SIZE: "step size too small"}
+                ci.FAIL_MAX_STEPS: "too many steps", ci.FAIL_STEP_SIZE: "step size too small",
+                ci.FAIL_STEP_BUDGET: "too many steps ahead"}
 #: Run status by core code.
 STATUS_NAMES = {ci.STATUS_COMPLETED: "completed", ci.STATUS_EVENT: "event", ci.STATUS_FAILED: "failed"}
 
@@ -39,7 +42,51 @@ def failure_message(method: str, info: np.ndarray) -> str:
     if code == ci.FAIL_NONFINITE:
         i = int(info[ci.INFO_FAIL_INDEX])
         reason += f" of {S.STATE_NAMES[i]}" if i < len(S.STATE_NAMES) else f" of state {i} (a drive or steering state)"
+    elif code == ci.FAIL_STEP_BUDGET:
+        reason += (f": stopped early, at the rate of its recent steps (mean {info[ci.INFO_MEAN_H]:.3g} s) the run "
+                   f"would need about {info[ci.INFO_NEED]:.3g} steps, more than max_steps")
     return f"solver {method!r} failed at t = {info[ci.INFO_T]:.6g} s (step {info[ci.INFO_H]:.3g} s): {reason}"
+
+
+#: How near the edge of the friction band (as a fraction of its half-width) a road wheel's sliding
+#: speed must be for `band_cause` to name it.
+BAND_EDGE_SHARE = 0.1
+
+
+def band_cause(model: Model, t: float, x: np.ndarray) -> str | None:
+    """Why a run on point contacts takes tiny steps, if a road wheel sits at the edge of the friction band.
+
+    On firm ground a road wheel whose lateral force is set by the balance slides inside the band
+    ``|s| < eps`` (``eps`` the terrain's ``regularisation_speed``); when that force nears the
+    wheel's friction limit, ``|s|`` nears ``eps``, where the regularised law has a kink (the slope
+    ``c N / eps`` drops to 0). The Rosenbrock stages must then stay on one side of it, and the steps
+    shrink towards `friction_time_scale` (docs/performance.md, "Runs that should be easy"). Returns one
+    sentence naming the wheel, or None if no wheel is within `BAND_EDGE_SHARE` of the edge.
+    """
+    p = model.params
+    eps = float(model.terrain.regularisation_speed)
+    if not model.compiled or p[P.TERRAIN_KIND] != P.TERRAIN_FIRM or eps <= 0.0:
+        return None
+    table = model.output_table(np.array([float(t)]), np.asarray(x, dtype=float).reshape(1, -1))
+    st, out = table["states"][0], table["outputs"][0]
+    names = list(co.OUTPUT_NAMES)
+    units = ((model.vehicle.front, st[S.V1Y], st[S.W1], "front"),
+             (model.vehicle.rear, out[names.index("v2y")], out[names.index("w2")], "rear"))
+    best: tuple[float, str, int, float] | None = None
+    for unit, vy, w, tag in units:
+        n, L = unit.road_wheels, unit.contact_length
+        for k in range(n):
+            share = abs(vy + w * (0.5 * L - k * L / (n - 1.0))) / eps
+            if abs(share - 1.0) <= BAND_EDGE_SHARE and (best is None or abs(share - 1.0) < abs(best[0] - 1.0)):
+                best = (share, tag, k + 1, float(vy + w * (0.5 * L - k * L / (n - 1.0))))
+    if best is None:
+        return None
+    share, tag, k, s = best
+    return (f"road wheel {k} of the {tag} unit slides sideways at {share:.3f} of the friction band's half-width "
+            f"(sliding speed {s:.3g} m/s, regularisation_speed = {eps:g} m/s): near the band's edge the steps "
+            f"shrink towards its time scale eps / (c g) = {friction_time_scale(model):.2g} s; a wider band "
+            "(a larger regularisation_speed) or a larger max_steps lets the run finish (docs/performance.md, "
+            "'Runs that should be easy')")
 
 
 #: Largest |h lambda| on the negative real axis for which classical RK4 is stable (2.785; Hairer &
@@ -166,6 +213,10 @@ def simulate(model: Model, x0: np.ndarray, t_end: float, t_out: np.ndarray, opti
         cause = input_cause(model, t_reach, raw["x_final"])
         if cause:  # a non-finite input, not the dynamics, is to blame
             message = f"solver {options.method!r} failed at t = {t_reach:.6g} s: {cause}"
+        elif int(info[ci.INFO_FAIL]) in (ci.FAIL_STEP_BUDGET, ci.FAIL_MAX_STEPS):
+            band = band_cause(model, t_reach, raw["x_final"])
+            if band:
+                message = f"{message}; likely cause: {band}"
     if progress is not None:
         progress(t_reach)
     return RawRun(t=t_all, Y=Y, status=status, message=message, events=records, nfev=int(info[ci.INFO_NFEV]),
