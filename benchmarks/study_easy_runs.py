@@ -64,6 +64,26 @@ def slips(model: Model, t: float, x: np.ndarray) -> list[str]:
     return rows
 
 
+def ros4_step(model: Model, t: float, x: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """One step of the core's ros4 (its tableau, `atvsim.core.steppers`) in numpy: (stage-2 state, end, error norm)."""
+    f0 = model.rhs(t, x)
+    J = cs.jacobian_at(model.params, model.controls, float(t), math.inf, x.copy(), f0)
+    dt = 1e-7 * max(1.0, abs(t))
+    Tv = (model.rhs(t + dt, x) - f0) / dt
+    gh = cs.G4 * h
+    W = np.eye(x.size) - gh * J
+    g1 = np.linalg.solve(W, gh * (f0 + h * cs.G4_C1X * Tv))
+    y2 = x + cs.G4_A21 * g1
+    g2 = np.linalg.solve(W, gh * (model.rhs(t + cs.G4_A2X * h, y2) + h * cs.G4_C2X * Tv + cs.G4_C21 * g1 / h))
+    fs = model.rhs(t + cs.G4_A3X * h, x + cs.G4_A31 * g1 + cs.G4_A32 * g2)
+    g3 = np.linalg.solve(W, gh * (fs + h * cs.G4_C3X * Tv + (cs.G4_C31 * g1 + cs.G4_C32 * g2) / h))
+    g4 = np.linalg.solve(W, gh * (fs + h * cs.G4_C4X * Tv + (cs.G4_C41 * g1 + cs.G4_C42 * g2 + cs.G4_C43 * g3) / h))
+    xn = x + cs.G4_B1 * g1 + cs.G4_B2 * g2 + cs.G4_B3 * g3 + cs.G4_B4 * g4
+    e = cs.G4_E1 * g1 + cs.G4_E2 * g2 + cs.G4_E3 * g3 + cs.G4_E4 * g4
+    sc = 1e-8 + 1e-6 * np.maximum(np.abs(x), np.abs(xn))
+    return y2, xn, float(np.sqrt(np.mean((e / sc) ** 2)))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--long", action="store_true", help="also the 4000 s run to its early stop")
@@ -85,14 +105,18 @@ def main() -> None:
         print(f"  end point at {eps:g} m/s against 2e-05 m/s: dx1 = {d[0] * 1e3:+.2f} mm, dy1 = {d[1] * 1e3:+.2f} mm")
     m = sine()
     r = counts(m, 4000.0, 0.5, max_steps=100_000)
-    print(f"the state after 100,000 steps (t = {r['t']:.6g} s, step {r['h']:.3g} s); lateral sliding speed / eps "
-          "at the road wheels, front to rear:")
+    print(f"the 4000 s run with max_steps = 100,000 stops early at t = {r['t']:.6g} s (step {r['h']:.3g} s, "
+          f"{int(r['steps']):,} steps); lateral sliding speed / eps at the road wheels, front to rear:")
     for row in slips(m, r["t"], r["x"]):
         print("  " + row)
     f0 = m.rhs(r["t"], r["x"])
     J = cs.jacobian_at(m.params, m.controls, float(r["t"]), math.inf, r["x"].copy(), f0)
     ev = np.sort(np.linalg.eigvals(J).real)[:3]
     print("  fastest eigenvalues of the Jacobian there, 1/s: " + ", ".join(f"{e:.4g}" for e in ev))
+    for h in (1e-6, 1e-5, 1e-4):
+        y2, xn, err = ros4_step(m, float(r["t"]), r["x"], h)
+        print(f"  one ros4 step of {h:g} s: error norm {err:.3g}; the second stage's sliding speeds / eps:")
+        print("    " + " | ".join(slips(m, float(r["t"]) + h, y2)))
     if args.long:
         r = counts(m, 4000.0, 0.5)
         show("4000 s, default max_steps", r)

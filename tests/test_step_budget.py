@@ -61,11 +61,11 @@ def test_a_run_that_cannot_finish_stops_early_and_says_why():
 
 
 def test_the_budget_rule_changes_no_run_that_can_finish():
-    # the same model over 2 s (a few thousand steps) within the same budget: completed, and bit for bit the
-    # run with the default budget (the rule only watches)
+    # the same model over 5 s (several budget windows of 2,000 steps) within the same budget: completed, and
+    # bit for bit the run with the default budget (the rule only watches)
     model = sine_model()
-    small, y_small = info_of(model, 2.0, 40_000, dt=0.05)
-    big, y_big = info_of(model, 2.0, 10_000_000, dt=0.05)
+    small, y_small = info_of(model, 5.0, 40_000, dt=0.05)
+    big, y_big = info_of(model, 5.0, 10_000_000, dt=0.05)
     assert small[ci.INFO_STATUS] == ci.STATUS_COMPLETED and small[ci.INFO_NSTEPS] > 2 * 2_000
     assert small[ci.INFO_NSTEPS] == big[ci.INFO_NSTEPS] and small[ci.INFO_NFEV] == big[ci.INFO_NFEV]
     assert np.array_equal(y_small, y_big)

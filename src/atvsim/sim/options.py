@@ -99,7 +99,9 @@ class SolverOptions:
     max_step : float, optional
         Largest step, s (default: unbounded).
     max_steps : int, optional
-        Largest number of steps of a compiled run (default 10 000 000).
+        Largest number of steps of a compiled run (default 10 000 000). An adaptive compiled run
+        that, at the rate of its recent steps, would need more stops early with "too many steps
+        ahead" (docs/performance.md, "Runs that should be easy").
     fixed_step : bool, optional
         Run an adaptive compiled method at the constant ``step`` without error
         control (used to measure orders; default False).
