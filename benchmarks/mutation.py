@@ -274,6 +274,13 @@ MUTATIONS: list[Mutation] = [
     M("I11", "core", "core/summary.py", "    acc[ACC_POWER] = C.drive_power(p, c, xe, u, z)\n\n\n@jit\ndef summary_advance",
       "\n\n@jit\ndef summary_advance", _t("test_drivers.py", "test_energy_with_unequal_thrusts"), F_INTEG,
       why="the power does not restart from a breakpoint's right limit"),
+    M("I12", "core", "core/integrate.py", "over = over + 1 if need > max_steps else 0",
+      "over = over + 1 if need > 0 else 0",
+      _t("test_step_budget.py", "test_the_budget_rule_changes_no_run_that_can_finish"), F_INTEG, jit=True,
+      why="the step budget stops runs that can finish"),
+    M("I13", "core", "core/integrate.py", "                if over >= 2:\n", "                if over >= 200:\n",
+      _t("test_step_budget.py", "test_a_run_that_cannot_finish_stops_early_and_says_why"), F_INTEG, jit=True,
+      why="the step budget never stops a run early"),
     # ------------------------------------------------------------------ drivers: the one law in core/controls.py
     M("C1", "drivers", "core/controls.py", "return f * (1.0 - d) / 2.0, f * (1.0 + d) / 2.0, r",
       "return f * (1.0 + d) / 2.0, f * (1.0 - d) / 2.0, r", BITWISE, F_DRIVERS, why="front left/right swapped"),
