@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["plot_path", "plot_simulation", "plot_steady", "plot_traces", "new_figure", "save_png", "legend_outside"]
+__all__ = ["plot_path", "plot_simulation", "plot_steady", "plot_traces", "new_figure", "save_png", "legend_outside",
+           "plain_log_axis"]
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] = (6.4, 4.8)) -> tuple[Any, Any]:
@@ -84,6 +85,29 @@ def legend_outside(ax: Any, handles: Any = None, *, below: bool = False, **kw: A
     return ax.legend(handles=handles, **opts) if handles is not None else ax.legend(**opts)
 
 
+def plain_log_axis(ax: Any, which: str = "x") -> Any:
+    """Log scale with plain tick labels: 1-2-5 x 10^k as ``2``, ``5``, ``10`` (no ``2x10^0``), minor ticks unlabelled.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    which : {"x", "y"}, optional
+        The axis made logarithmic.
+
+    Returns
+    -------
+    matplotlib.axis.Axis
+    """
+    from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
+
+    (ax.set_xscale if which == "x" else ax.set_yscale)("log")
+    axis = ax.xaxis if which == "x" else ax.yaxis
+    axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FormatStrFormatter("%g"))
+    axis.set_minor_formatter(NullFormatter())
+    return axis
+
+
 def plot_simulation(result: Any, axes: Any = None, *, title: str | None = None) -> Any:
     """Path, velocities and yaw rate, articulation angle with steer moment, and load margin of a dynamic run.
 
@@ -126,8 +150,8 @@ def plot_simulation(result: Any, axes: Any = None, *, title: str | None = None) 
     legend_outside(ax[2], h, below=True)
     ax[3].plot(t, result["load_margin"], color="C0")
     ax[3].axhline(0.0, color="k", lw=0.6)
-    ax[3].set_ylabel("min. load / mean load")
-    ax[3].set_title("(d) load margin (< 0: lift-off)", fontsize="medium")
+    ax[3].set_ylabel("load margin / 1")
+    ax[3].set_title("(d) load margin: least track load / mean (< 0: lift-off)", fontsize="medium")
     for a in ax[1:]:
         a.set_xlabel("t / s")
         a.grid(True, lw=0.3)
@@ -214,12 +238,13 @@ def plot_traces(result: Any, ax: Any = None, **kw: Any) -> Any:
     matplotlib.axes.Axes
     """
     ax = _axes(ax)
+    kw.setdefault("color", "C0")  # one style for all runs: the runs are not told apart (a legend of many runs is noise)
     if result.time.size:
         x1, y1 = result["x1"], result["y1"]
         for r in range(result.ntraces):
             ax.plot(x1[r], y1[r], lw=0.8, **kw)
     else:
-        ax.plot(result.summary.x1_m, result.summary.y1_m, "o", ms=3, **kw)
+        ax.plot(result.summary.x1_m, result.summary.y1_m, "o", ms=3, ls="none", **kw)
     ax.set_xlabel("x1 / m")
     ax.set_ylabel("y1 / m")
     ax.set_aspect("equal", adjustable="datalim")

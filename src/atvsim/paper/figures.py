@@ -78,7 +78,7 @@ def _plot5(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     fig, axes = new_figure(1, 3, figsize=(12, 3.6))
     spec = [("R1_m", r"$R_1$ / m", "(a) $R_1$ vs. $\\alpha$"),
             ("R2_m", r"$R_2$ / m", "(b) $R_2$ vs. $\\alpha$"),
-            ("R1_over_R2", r"$R_1/R_2$", "(c) $R_1/R_2$ vs. $\\alpha$")]
+            ("R1_over_R2", r"$R_1/R_2$ / 1", "(c) $R_1/R_2$ vs. $\\alpha$")]
     for ax, (col, ylabel, title) in zip(axes, spec):
         ax.plot(df["alpha_rad"], df[col])
         ax.set_xlabel(r"steering angle $\alpha$ / rad")
@@ -169,7 +169,7 @@ def _plot_skid(df: pd.DataFrame, vehicle: Vehicle) -> Any:
         ax.plot(ok.R1_m, ok.power_ratio_skid_over_articulated, "o-", ms=3, label=f"{name} ground")
     ax.axhline(1.0, color="k", lw=0.6)
     ax.set_xlabel("turning radius of the front CG $R_1$ / m")
-    ax.set_ylabel("power ratio skid / articulated")
+    ax.set_ylabel(r"power ratio $P_\mathrm{skid}/P_\mathrm{articulated}$ / 1")
     ax.set_title(f"Skid vs articulated steering, {vehicle.name or 'vehicle'}, {PAPER_SPEED:g} m/s",
                  fontsize="medium")
     ax.grid(True, lw=0.3)
@@ -219,15 +219,16 @@ def _plot_formulations(df: pd.DataFrame, vehicle: Vehicle) -> Any:
         bad = b[~b.converged.astype(bool)]
         for ax, col in zip(axes[0], ("R1_m", "M_Nm", "load_margin")):
             ax.plot(ok.speed_m_s, ok[col], style, ms=4, color=colours[form], label=form)
-            if len(bad):
-                ax.plot(bad.speed_m_s, bad[col], "x", ms=8, color=colours[form],
-                        label=f"{form}: no steady state (lift-off)")
+            if len(bad):  # no steady state, so no value: the speed is marked on the axis, not at a value
+                ax.plot(bad.speed_m_s, np.zeros(len(bad)), "x", ms=8, mew=1.5, color=colours[form], clip_on=False,
+                        transform=ax.get_xaxis_transform(), label=f"{form}: no steady state at this speed (lift-off)")
     axes[0, 0].set_ylabel("steady $R_1$ / m")
     axes[0, 1].set_ylabel("steady steer moment M / (N m)")
-    axes[0, 2].set_ylabel("min. load / mean load")
+    axes[0, 2].set_ylabel("load margin / 1")
     for ax in axes[0]:
         ax.set_xlabel("speed / (m/s)")
         ax.set_title(r"steady turn, $\alpha = \pi/4$, soft ground", fontsize="small")
+    axes[0, 2].set_title("steady turn: least track load / mean", fontsize="small")
     f7 = df[df.case == "fig7"]
     for (form, sp), b in f7.groupby(["formulation", "speed_m_s"], sort=False):
         style = dict(color=colours[form], ls="-" if sp == 1.0 else ":", lw=1.6 if form == "consistent" else 1.1)
@@ -243,7 +244,7 @@ def _plot_formulations(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     for ax in axes[1, 1:]:
         ax.set_xlabel("t / s")
     for ax in axes[1]:
-        ax.set_title("Fig. 7 ramp, T_alpha = 10 s, soft ground", fontsize="small")
+        ax.set_title(r"Fig. 7 ramp, $T_\alpha$ = 10 s, soft ground", fontsize="small")
     for ax in axes.flat:
         ax.grid(True, lw=0.3)
     legend_outside(axes[0, 2], fontsize="x-small")

@@ -38,7 +38,7 @@ from ..model.profiles import Ramp
 from ..model.soil import load_soil
 from ..model.terrain import SoilGround
 from ..model.vehicle import Vehicle, preset
-from ..plot import new_figure, save_png
+from ..plot import legend_outside, new_figure, plain_log_axis, save_png
 from ..sim.assembly import Model
 from ..sim.simulation import simulate
 
@@ -117,17 +117,30 @@ def fig7_soil_data(vehicle: Vehicle, t_end: float = 50.0, dt: float = 0.1) -> pd
 
 
 # ------------------------------------------------------------------------------------------ plots
+def _soil_colours(names: Any) -> dict[str, str]:
+    return {str(n): f"C{k}" for k, n in enumerate(dict.fromkeys(str(x) for x in names))}
+
+
+def _key(ax: Any, colours: dict[str, str], styles: Sequence[tuple[str, dict[str, Any]]], title: str) -> None:
+    """One legend right of ``ax``: a colour per soil, then a style per curve kind (not every pair)."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=c, lw=2, label=n) for n, c in colours.items()]
+    handles += [Line2D([], [], label=lab, **{"color": "0.25", **kw}) for lab, kw in styles]
+    legend_outside(ax, handles, title=title)
+
+
 def _plot_drawbar(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     fig, axes = new_figure(1, 2, figsize=(11, 4.2))
     for name, block in df.groupby("soil", sort=False):
         axes[0].plot(block.slip, block.drawbar_pull_N, label=str(name))
         axes[1].plot(block.slip, block.tractive_efficiency, label=str(name))
     axes[0].set_ylabel("drawbar pull / N")
-    axes[1].set_ylabel("tractive efficiency")
+    axes[1].set_ylabel("tractive efficiency / 1")
     for ax in axes:
-        ax.set_xlabel("slip $i = 1 - v / v_t$")
+        ax.set_xlabel("slip $i = 1 - v/v_t$ / 1")
         ax.grid(True, lw=0.3)
-    axes[0].legend(fontsize="small")
+    legend_outside(axes[1], title="soil")
     fig.suptitle(f"{vehicle.name}: drawbar pull vs slip, straight, static loads, uniform pressure",
                  fontsize="medium")
     return fig
@@ -136,80 +149,85 @@ def _plot_drawbar(df: pd.DataFrame, vehicle: Vehicle) -> Any:
 def _plot_steady(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     fig, axes = new_figure(1, 3, figsize=(14, 4.2))
     style = {"equal": "-", "equal-torque": "--"}
-    colours: dict[str, Any] = {}
+    colours = _soil_colours(df.soil)
     for (name, rule), block in df.groupby(["soil", "rule"], sort=False):
-        ok = block[block.converged]
-        kw: dict[str, Any] = {"ls": style[str(rule)], "label": f"{name}, {rule}"}
-        if name in colours:
-            kw["color"] = colours[name]
-        line = axes[0].plot(ok.alpha_rad, ok.R1_m, **kw)[0]
-        colours.setdefault(str(name), line.get_color())
-        kw["color"] = colours[str(name)]
+        ok = block[block.converged.astype(bool)]
+        kw: dict[str, Any] = {"ls": style[str(rule)], "color": colours[str(name)]}
+        axes[0].plot(ok.alpha_rad, ok.R1_m, **kw)
         axes[1].plot(ok.alpha_rad, ok.max_abs_slip, **kw)
         axes[2].plot(ok.alpha_rad, ok.power_W, **kw)
     first = df[(df.soil == df.soil.iloc[0]) & (df.rule == df.rule.iloc[0])]
-    axes[0].plot(first.alpha_rad, first.R1_kin_m, "k:", lw=1, label="no slip")
-    axes[0].set_ylabel("$R_1$ / m")
-    axes[0].set_yscale("log")
-    axes[1].set_ylabel("largest |track slip|")
+    axes[0].plot(first.alpha_rad, first.R1_kin_m, "k:", lw=1)
+    axes[0].set_ylabel("front-CG radius $R_1$ / m")
+    plain_log_axis(axes[0], "y")
+    axes[1].set_ylabel("largest |track slip| / 1")
     axes[2].set_ylabel("sprocket power / W")
     for ax in axes:
-        ax.set_xlabel(r"$\alpha$ / rad")
+        ax.set_xlabel(r"articulation angle $\alpha$ / rad")
         ax.grid(True, lw=0.3)
-    axes[0].legend(fontsize="x-small", ncol=2)
-    fig.suptitle(f"{vehicle.name}: steady turns at {SPEED:g} m/s on soils (solid: equal belt speeds, dashed: "
-                 "equal sprocket torques)", fontsize="medium")
+    _key(axes[2], colours, [("equal belt speeds", {"ls": "-"}), ("equal sprocket torques", {"ls": "--"}),
+                            ("no slip ($R_1$)", {"ls": ":", "color": "k"})], "soil; belt rule")
+    fig.suptitle(f"{vehicle.name}: steady turns at {SPEED:g} m/s on soils", fontsize="medium")
     return fig
 
 
 def _plot_skid(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     fig, axes = new_figure(1, 3, figsize=(14, 4.2))
-    colours: dict[str, Any] = {}
+    colours = _soil_colours(df.soil)
     for (name, rule), block in df.groupby(["soil", "rule"], sort=False):
         ok = block[block.converged_articulated & block.converged_skid]
-        if rule == RULES[0]:
-            line = axes[0].plot(ok.R1_m, ok.power_skid_W, "o-", ms=3, label=f"{name}, skid")[0]
-            colours[str(name)] = line.get_color()
-            axes[1].plot(ok.R1_m, ok.max_abs_torque_skid_Nm, "o-", ms=3, color=line.get_color())
-            axes[2].plot(ok.R1_m, ok.mean_abs_slip_skid, "o-", ms=3, color=line.get_color())
-        ls = "-" if rule == "equal" else "--"
         c = colours[str(name)]
-        axes[0].plot(ok.R1_m, ok.power_articulated_W, ls, color=c, lw=1, label=f"{name}, articulated ({rule})")
+        if rule == RULES[0]:
+            axes[0].plot(ok.R1_m, ok.power_skid_W, "o-", ms=3, color=c)
+            axes[1].plot(ok.R1_m, ok.max_abs_torque_skid_Nm, "o-", ms=3, color=c)
+            axes[2].plot(ok.R1_m, ok.mean_abs_slip_skid, "o-", ms=3, color=c)
+        ls = "-" if rule == "equal" else "--"
+        axes[0].plot(ok.R1_m, ok.power_articulated_W, ls, color=c, lw=1)
         axes[1].plot(ok.R1_m, ok.max_abs_torque_articulated_Nm, ls, color=c, lw=1)
         axes[2].plot(ok.R1_m, ok.mean_abs_slip_articulated, ls, color=c, lw=1)
     axes[0].set_ylabel("sprocket power / W")
-    axes[1].set_ylabel("largest |sprocket torque| / N m")
-    axes[2].set_ylabel("mean |track slip|")
+    axes[1].set_ylabel("largest |sprocket torque| / (N m)")
+    axes[2].set_ylabel("mean |track slip| / 1")
     for ax in axes:
-        ax.set_xlabel("turning radius of the front CG $R_1$ / m")
-        ax.set_xscale("log")
+        ax.set_xlabel("front-CG turning radius $R_1$ / m")
+        plain_log_axis(ax, "x")
         ax.grid(True, lw=0.3)
-    axes[0].legend(fontsize="x-small")
-    fig.suptitle(f"{vehicle.name}: articulated vs skid steering at {SPEED:g} m/s (points: skid; solid: articulated "
-                 "with equal belt speeds; dashed: equal torques)", fontsize="medium")
+    _key(axes[2], colours, [("skid steering", {"ls": "-", "marker": "o", "ms": 3}),
+                            ("articulated, equal belt speeds", {"ls": "-", "lw": 1}),
+                            ("articulated, equal torques", {"ls": "--", "lw": 1})], "soil; steering")
+    fig.suptitle(f"{vehicle.name}: articulated vs skid steering at {SPEED:g} m/s, same front-CG radius",
+                 fontsize="medium")
     return fig
 
 
 def _plot_fig7(df: pd.DataFrame, vehicle: Vehicle) -> Any:
-    fig, axes = new_figure(2, 2, figsize=(11, 8))
+    fig, axes = new_figure(2, 2, figsize=(12, 8))
     ax = axes[0][0]
-    ax.plot(df.x1_no_slip_m, df.y1_no_slip_m, "k:", label="no slip (Fig. 7)")
-    ax.plot(df.x1_m, df.y1_m, label="dry sand")
-    ax.set_aspect("equal")
+    # the no-slip path closes on one circle lap after lap: a thin solid line (a dotted one fills in to solid)
+    ax.plot(df.x1_no_slip_m, df.y1_no_slip_m, color="0.45", lw=0.8, label="no slip (Fig. 7)")
+    ax.plot(df.x1_m, df.y1_m, color="C0", label="dry sand")
+    ax.plot([df.x1_m.iloc[0]], [df.y1_m.iloc[0]], "ko", ms=4, label="start")
+    ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("$x_1$ / m")
     ax.set_ylabel("$y_1$ / m")
-    ax.legend(fontsize="small")
-    for t in ("1L", "1R", "2L", "2R"):
-        axes[0][1].plot(df.t_s, df[f"slip_{t}"], label=t)
-        axes[1][0].plot(df.t_s, 1e3 * df[f"sinkage_{t}_m"], label=t)
-    axes[0][1].set_ylabel("track slip")
+    ax.set_title("(a) front-CG path", fontsize="medium")
+    legend_outside(ax)
+    names = {"1L": "front left", "1R": "front right", "2L": "rear left", "2R": "rear right"}
+    for t, lab in names.items():
+        axes[0][1].plot(df.t_s, df[f"slip_{t}"], label=lab)
+        axes[1][0].plot(df.t_s, 1e3 * df[f"sinkage_{t}_m"], label=lab)
+    axes[0][1].set_ylabel("track slip / 1")
+    axes[0][1].set_title("(b) track slips", fontsize="medium")
     axes[1][0].set_ylabel("sinkage / mm")
-    axes[0][1].legend(fontsize="small", ncol=2)
+    axes[1][0].set_title("(c) track sinkage", fontsize="medium")
+    legend_outside(axes[0][1], title="track")
+    legend_outside(axes[1][0], title="track")
     for col, lab in (("sprocket_power_W", "sprocket"), ("sliding_power_W", "sliding"),
                      ("compaction_power_W", "compaction")):
         axes[1][1].plot(df.t_s, df[col], label=lab)
     axes[1][1].set_ylabel("power / W")
-    axes[1][1].legend(fontsize="small")
+    axes[1][1].set_title("(d) power", fontsize="medium")
+    legend_outside(axes[1][1])
     for a in (axes[0][1], axes[1][0], axes[1][1]):
         a.set_xlabel("t / s")
     for row in axes:
