@@ -214,7 +214,7 @@ def _keys(fig: Any) -> list[str]:
     colour and one of its line style and marker (a legend of soils by colour and of curve kinds by style).
     """
     legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None] + list(fig.legends)
-    keyed = {_style(h) for leg in legends for h in leg.legend_handles if hasattr(h, "get_linestyle")}
+    keyed = {_style(h) for leg in legends for h in leg.legend_handles if hasattr(h, "get_marker")}
     colours = {k[0] for k in keyed}
     dashes = {k[1:] for k in keyed}
     out = []

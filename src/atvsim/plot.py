@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = ["plot_path", "plot_simulation", "plot_steady", "plot_traces", "new_figure", "save_png", "legend_outside",
-           "plain_log_axis"]
+           "plain_log_axis", "eigen_locus"]
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] = (6.4, 4.8)) -> tuple[Any, Any]:
@@ -248,5 +248,69 @@ def plot_traces(result: Any, ax: Any = None, **kw: Any) -> Any:
     ax.set_xlabel("x1 / m")
     ax.set_ylabel("y1 / m")
     ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, lw=0.3)
+    return ax
+
+
+#: Eigenvalues beyond a gap of this many decades in magnitude are "fast" (left out of the default view).
+FAST_GAP_DECADES = 1.5
+
+
+def _slow_modes(re: Any, im: Any) -> Any:
+    """Mask of the slow eigenvalues: magnitudes below the largest gap of more than `FAST_GAP_DECADES` decades."""
+    import numpy as np
+
+    mag = np.hypot(re, im)
+    logs = np.unique(np.log10(mag[mag > 1e-9]))
+    if logs.size < 2:
+        return np.ones(re.shape, dtype=bool)
+    gaps = np.diff(logs)
+    k = int(np.argmax(gaps))
+    if gaps[k] < FAST_GAP_DECADES:
+        return np.ones(re.shape, dtype=bool)
+    return mag < 10.0 ** (0.5 * (logs[k] + logs[k + 1]))
+
+
+def _plain(x: float) -> str:
+    return f"{x:,.0f}".replace(",", "\u2009") if abs(x) >= 1000 else f"{x:.3g}"
+
+
+def eigen_locus(table: Any, ax: Any = None, *, xlim: tuple[float, float] | None = None) -> Any:
+    """The drawing of `atvsim.analysis.linearize.plot_eigen_locus` (see there)."""
+    import numpy as np
+    from matplotlib import colormaps
+    from matplotlib.colors import Normalize
+    from matplotlib.lines import Line2D
+
+    ax = _axes(ax)
+    t = table[table["converged"].astype(bool)]
+    re, im, sp = (t[c].to_numpy(float) for c in ("real_1_s", "imag_1_s", "speed_m_s"))
+    shown = _slow_modes(re, im) if xlim is None else (re >= xlim[0]) & (re <= xlim[1])
+    lo, hi = (float(np.min(re[shown], initial=0.0)), float(np.max(re[shown], initial=0.0))) if xlim is None else xlim
+    speeds = np.unique(sp)
+    norm = Normalize(float(speeds.min()), float(speeds.max()) if speeds.size > 1 else float(speeds.min()) + 1.0)
+    rank = np.searchsorted(speeds, sp)
+    size = np.interp(rank, [0, max(1, speeds.size - 1)], [80.0, 14.0])
+    order = np.argsort(-size, kind="stable")  # the slowest (largest markers) first: equal poles show as rings
+    order = order[shown[order]]
+    sc = ax.scatter(re[order], im[order], c=sp[order], cmap=colormaps["viridis"], norm=norm, s=size[order],
+                    edgecolors="k", linewidths=0.3, zorder=3)
+    ax.figure.colorbar(sc, ax=ax, label="speed / (m/s)")
+    ax.axvline(0.0, color="k", lw=0.6)
+    ax.axhline(0.0, color="k", lw=0.3)
+    ax.set_xlabel(r"Re $\lambda$ / (1/s)")
+    ax.set_ylabel(r"Im $\lambda$ / (1/s)")
+    pad = 0.08 * (hi - lo) if hi > lo else 0.5
+    ax.set_xlim(lo - pad, hi + pad) if xlim is None else ax.set_xlim(*xlim)
+    top = float(np.max(np.abs(im[shown]), initial=0.0))
+    ax.set_ylim(-1.15 * top - pad, 1.15 * top + pad)
+    hidden = ~shown
+    if np.any(hidden):
+        n = int(hidden.sum())
+        each = f"{n // speeds.size} per speed" if n % speeds.size == 0 else f"at {np.unique(sp[hidden]).size} speeds"
+        note = (f"not shown: {n} fast poles ({each}) with "
+                f"Re from {_plain(float(re[hidden].min()))} to {_plain(float(re[hidden].max()))} 1/s")
+        legend_outside(ax, [Line2D([], [], ls="none", label=note)], below=True, ncol=1, handlelength=0,
+                       bbox_to_anchor=(0.5, -0.14))
     ax.grid(True, lw=0.3)
     return ax

@@ -600,29 +600,24 @@ def eigen_table(
 def plot_eigen_locus(table: Any, ax: Any = None, *, xlim: tuple[float, float] | None = None) -> Any:
     """Root locus against speed: the eigenvalues of `eigen_table` in the complex plane, coloured by speed.
 
+    By default the axes show the slow modes: where the eigenvalue magnitudes have a gap of more
+    than 1.5 decades (the friction modes near ``-c_lat g / eps`` lie orders of magnitude out), the
+    poles beyond it are left out and counted in a note below the axes. Speeds are told apart by
+    colour (colour bar) and by marker size (the slowest largest, drawn first), so equal poles at
+    several speeds show as rings.
+
     Parameters
     ----------
     table : pandas.DataFrame
         From `eigen_table`.
     ax : matplotlib.axes.Axes, optional
     xlim : (float, float), optional
-        Real-axis range, 1/s (the fast friction modes lie near ``-c_lat g / eps``; zoom with this).
+        Real-axis range, 1/s (default: the slow modes, as above).
 
     Returns
     -------
     matplotlib.axes.Axes
     """
-    from ..plot import _axes
+    from ..plot import eigen_locus
 
-    ax = _axes(ax)
-    t = table[table["converged"]]
-    sc = ax.scatter(t["real_1_s"], t["imag_1_s"], c=t["speed_m_s"], cmap="viridis", s=14)
-    ax.figure.colorbar(sc, ax=ax, label="speed / (m/s)")
-    ax.axvline(0.0, color="k", lw=0.6)
-    ax.axhline(0.0, color="k", lw=0.3)
-    ax.set_xlabel("Re lambda / (1/s)")
-    ax.set_ylabel("Im lambda / (1/s)")
-    if xlim is not None:
-        ax.set_xlim(*xlim)
-    ax.grid(True, lw=0.3)
-    return ax
+    return eigen_locus(table, ax, xlim=xlim)

@@ -78,97 +78,139 @@ def cmd_maneuver(args: argparse.Namespace) -> int:
 
 
 def _figure(res: Any, veh: Any, path: Path, force: bool) -> None:
-    import numpy as np
+    from ..plot import save_png
 
-    from ..plot import new_figure, save_png
+    plot = {"steady-circle": _circle_figure, "double-lane-change": _lane_change_figure}.get(res.name, _search_figure)
+    save_png(plot(res), path, dpi=120, force=force)
+
+
+def _figure_of(mosaic: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig, fig.subplot_mosaic(mosaic)
+
+
+def _time_panels(axes: Any, run: Any, names: Any, settle: float | None = None) -> None:
+    """One quantity per panel against time (its own unit), the recorded part shaded."""
+    for key, (col, scale, label) in names.items():
+        ax = axes[key]
+        ax.plot(run.time, run[col] * scale, color="C0")
+        ax.set_ylabel(label)
+        ax.set_xlabel("t / s")
+        ax.ticklabel_format(axis="y", useOffset=False)  # a constant trace: plain ticks, no "1e-13 + 0.0545"
+        ax.grid(True, lw=0.3)
+        if settle is not None:
+            ax.axvspan(settle, float(run.time[-1]), color="0.92", zorder=0)
+
+
+def _circle_figure(res: Any) -> Any:
+    import numpy as np
+    from matplotlib.patches import Patch
+
+    from ..plot import legend_outside
 
     run = res.run
-    if res.name == "steady-circle":
-        fig, axes = new_figure(1, 2, figsize=(11, 5))
-        ax = axes[0]
-        ax.plot(run["x1"], run["y1"], label="front CG")
-        ax.plot(run["x2"], run["y2"], label="rear CG")
-        cx, cy = res.extra["centre"]
-        th = np.linspace(0, 2 * np.pi, 361)
-        for d, lab, ls in ((res.extra["d_t"], "track-to-track", "--"), (res.extra["d_w"], "wall-to-wall", ":")):
-            ax.plot(cx + 0.5 * d * np.cos(th), cy + 0.5 * d * np.sin(th), ls, label=f"{lab} {d:.2f} m")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x, m")
-        ax.set_ylabel("y, m")
-        ax.legend(fontsize=8)
-        ax.set_title("steady circle at the articulation limit")
-        ax = axes[1]
-        ax.plot(run.time, run["alpha"], label="alpha, rad")
-        ax.plot(run.time, run["v1x"], label="v1x, m/s")
-        ax2 = ax.twinx()
-        ax2.plot(run.time, run["M"] / 1e3, "k--", lw=0.8, label="M, kN m")
-        ax2.set_ylabel("steer moment, kN m")
-        ax.set_xlabel("t, s")
-        ax.legend(fontsize=8, loc="center right")
-    elif res.name == "double-lane-change":
-        fig, axes = new_figure(3, 1, figsize=(10, 9))
-        geo = res.extra["geo"]
-        ax = axes[0]
-        e = geo["edges"]
-        for k, (lo, hi) in geo["lanes"].items():
-            for yb in (lo, hi):
-                ax.plot([e[k], e[k + 1]], [yb, yb], "o-", color="tab:orange", ms=3)
-        body = res.extra["body"]
-        for j in range(0, body.shape[0], max(1, body.shape[0] // 60)):
-            for u in range(2):
-                c = body[j, 4 * u:4 * u + 4][[0, 1, 3, 2, 0]]
-                ax.plot(c[:, 0], c[:, 1], color="0.7", lw=0.5)
-        ax.plot(res.extra["path"].x, res.extra["path"].y, "k:", lw=0.8, label="reference")
-        ax.plot(run["x1"], run["y1"], label="front CG")
-        ax.plot(run["x2"], run["y2"], label="rear CG")
-        for a in axes:
-            a.set_xlim(-10, e[-1] + 10)
-        ax.set_ylabel("y, m")
-        ax.legend(fontsize=8)
-        passed = res.value("passed")
-        ax.set_title(f"ISO 3888-2 double lane change at {res.value('speed'):g} m/s: "
-                     f"{'passed' if passed else 'cone hit'}")
-        ax = axes[1]
-        ax.plot(run["x1"], run["cross_track"], label="cross-track error, m")
-        ax.plot(run["x1"], run["alpha"], label="alpha, rad")
-        ax.plot(run["x1"], run["alpha_ref"], "--", label="alpha_ref, rad")
-        ax.legend(fontsize=8)
-        ax = axes[2]
-        ax.plot(run["x1"], run["p1"] / 1e6, label="p1, MPa")
-        ax.plot(run["x1"], run["p2"] / 1e6, label="p2, MPa")
-        ax.plot(run["x1"], run["M"] / 1e3, label="M, kN m")
-        ax.set_xlabel("x1, m")
-        ax.legend(fontsize=8)
-        for a in axes:
-            a.grid(True, lw=0.3)
-    else:
-        fig, axes = new_figure(1, 2, figsize=(11, 4.5))
-        key = "cross_slope_rad" if res.name == "side-slope" else "grade_rad"
-        tr = sorted(res.trials, key=lambda r: r[key])
-        xs = np.array([r[key] for r in tr])
-        ok = np.array([r["held"] for r in tr])
-        ax = axes[0]
-        crit = "largest_drift_m" if res.name == "side-slope" else "min_load_margin"
-        ys = np.array([r[crit] for r in tr])
-        ax.plot(xs[ok], ys[ok], "go", label="held")
-        ax.plot(xs[~ok], ys[~ok], "rx", label="not held")
-        ax.set_xlabel(key.replace("_rad", ", rad"))
-        ax.set_ylabel(crit.replace("_m", ", m").replace("min_load, margin", "smallest load margin"))
-        for m, val, _, _ in res.rows:
-            if m.startswith("closed_form") and isinstance(val, float) and math.isfinite(val):
-                ax.axvline(val, ls=":", color="0.4")
-                ax.text(val, ax.get_ylim()[1], m.replace("closed_form_", ""), rotation=90, va="top", fontsize=7)
-        best = res.rows[0][1]
-        ax.axvline(best, color="g", lw=0.8)
-        ax.legend(fontsize=8)
-        ax.set_title(f"{res.name}: largest {best:.4f} rad ({100 * math.tan(best):.1f} %)")
-        ax = axes[1]
-        if run is not None:
-            ax.plot(run.time, run["load_margin"], label="load margin")
-            ax.plot(run.time, run["v1x"], label="v1x, m/s")
-            if "cross_track" in run.output_labels:
-                ax.plot(run.time, run["cross_track"], label="cross-track, m")
-            ax.set_xlabel("t, s")
-            ax.legend(fontsize=8)
-            ax.set_title("the last run held")
-    save_png(fig, path, dpi=120, force=force)
+    fig, axes = _figure_of([["path", "alpha"], ["path", "v"], ["path", "M"]], (12, 6.5))
+    ax = axes["path"]
+    ax.plot(run["x1"], run["y1"], label="front CG")
+    ax.plot(run["x2"], run["y2"], "--", label="rear CG")
+    cx, cy = res.extra["centre"]
+    th = np.linspace(0, 2 * np.pi, 361)
+    for d, lab, ls in ((res.extra["d_t"], "track-to-track", "-."), (res.extra["d_w"], "wall-to-wall", ":")):
+        ax.plot(cx + 0.5 * d * np.cos(th), cy + 0.5 * d * np.sin(th), ls, label=f"{lab} diameter {d:.2f} m")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x / m")
+    ax.set_ylabel("y / m")
+    ax.grid(True, lw=0.3)
+    ax.set_title("steady circle at the articulation limit", fontsize="medium")
+    settle = res.extra.get("settle")
+    _time_panels(axes, run, {"alpha": ("alpha", 1.0, r"articulation $\alpha$ / rad"),
+                             "v": ("v1x", 1.0, "front speed $v_{1x}$ / (m/s)"),
+                             "M": ("M", 1e-3, "steer moment M / (kN m)")}, settle)
+    handles = ax.get_legend_handles_labels()[0]
+    if settle is not None:
+        handles.append(Patch(color="0.92", label=f"recorded (t > {settle:g} s)"))
+    legend_outside(ax, handles, below=True, ncol=2, bbox_to_anchor=(0.5, -0.1))
+    return fig
+
+
+def _lane_change_figure(res: Any) -> Any:
+    from ..plot import legend_outside
+
+    run = res.run
+    fig, axes = _figure_of([["path"], ["err"], ["alpha"], ["p"]], (11, 11))
+    geo = res.extra["geo"]
+    ax = axes["path"]
+    e = geo["edges"]
+    for k, (lo, hi) in geo["lanes"].items():
+        for yb in (lo, hi):
+            ax.plot([e[k], e[k + 1]], [yb, yb], "o-", color="tab:orange", ms=3,
+                    label="lane edges (cones)" if k == 0 and yb == lo else None)
+    body = res.extra["body"]
+    for j in range(0, body.shape[0], max(1, body.shape[0] // 60)):
+        for u in range(2):
+            c = body[j, 4 * u:4 * u + 4][[0, 1, 3, 2, 0]]
+            ax.plot(c[:, 0], c[:, 1], color="0.7", lw=0.5, label="unit outlines" if j == 0 and u == 0 else None)
+    ax.plot(res.extra["path"].x, res.extra["path"].y, "k:", lw=0.8, label="reference path")
+    ax.plot(run["x1"], run["y1"], label="front CG")
+    ax.plot(run["x2"], run["y2"], "--", color="C2", label="rear CG")
+    ax.set_ylabel("y / m")
+    ax.set_title(f"ISO 3888-2 double lane change at {res.value('speed'):g} m/s: "
+                 f"{'passed' if res.value('passed') else 'cone hit'}", fontsize="medium")
+    legend_outside(ax)
+    axes["err"].plot(run["x1"], run["cross_track"], color="C0")
+    axes["err"].set_ylabel("cross-track error / m")
+    axes["alpha"].plot(run["x1"], run["alpha"], label=r"$\alpha$ (run)")
+    axes["alpha"].plot(run["x1"], run["alpha_ref"], "--", label=r"$\alpha_\mathrm{ref}$ (pure pursuit)")
+    axes["alpha"].set_ylabel(r"articulation $\alpha$ / rad")
+    legend_outside(axes["alpha"])
+    axes["p"].plot(run["x1"], run["p1"] / 1e6, label="$p_1$ (left axis)")
+    axes["p"].plot(run["x1"], run["p2"] / 1e6, label="$p_2$ (left axis)")
+    axes["p"].set_ylabel("cylinder pressure / MPa")
+    twin = axes["p"].twinx()
+    twin.plot(run["x1"], run["M"] / 1e3, color="C3", lw=0.8, label="M (right axis)")
+    twin.set_ylabel("steer moment M / (kN m)", color="C3")
+    legend_outside(axes["p"], axes["p"].get_lines() + twin.get_lines(), bbox_to_anchor=(1.12, 1.0))
+    for a in axes.values():
+        a.set_xlim(-10, e[-1] + 10)
+        a.set_xlabel("front-CG position $x_1$ / m" if a is not ax else "x / m")
+        a.grid(True, lw=0.3)
+    return fig
+
+
+def _search_figure(res: Any) -> Any:
+    import numpy as np
+
+    from ..plot import legend_outside
+
+    run = res.run
+    panels = [("margin", "load_margin", 1.0, "load margin / 1"), ("v", "v1x", 1.0, "front speed $v_{1x}$ / (m/s)")]
+    if run is not None and "cross_track" in run.output_labels:
+        panels.append(("ct", "cross_track", 1.0, "cross-track error / m"))
+    fig, axes = _figure_of([["search", key] for key, *_ in panels], (12, 2.2 * len(panels) + 1.2))
+    key = "cross_slope_rad" if res.name == "side-slope" else "grade_rad"
+    tr = sorted(res.trials, key=lambda r: r[key])
+    xs = np.array([r[key] for r in tr])
+    ok = np.array([r["held"] for r in tr], dtype=bool)
+    crit = "largest_drift_m" if res.name == "side-slope" else "min_load_margin"
+    ys = np.array([r[crit] for r in tr])
+    ax = axes["search"]
+    ax.plot(xs[ok], ys[ok], "go", label="held")
+    ax.plot(xs[~ok], ys[~ok], "rx", label="not held")
+    ax.set_xlabel(("cross slope" if res.name == "side-slope" else "grade") + " / rad")
+    ax.set_ylabel("largest drift / m" if res.name == "side-slope" else "least load margin / 1")
+    best = res.rows[0][1]
+    ax.axvline(best, color="g", lw=0.8, label=f"largest held {best:.4f} rad")
+    styles = iter([":", "--", "-.", (0, (1, 3)), (0, (5, 2, 1, 2))])
+    for m, val, _, _ in res.rows:
+        if m.startswith("closed_form") and isinstance(val, float) and math.isfinite(val):
+            name = m.replace("closed_form_", "").replace("_", " ")
+            ax.axvline(val, ls=next(styles, ":"), color="0.35", lw=1.0, label=f"closed form, {name}: {val:.4f} rad")
+    ax.grid(True, lw=0.3)
+    ax.set_title(f"{res.name}: largest {best:.4f} rad ({100 * math.tan(best):.1f} %)", fontsize="medium")
+    legend_outside(ax, below=True, ncol=2, bbox_to_anchor=(0.5, -0.12))
+    if run is not None:
+        _time_panels(axes, run, {k: (col, scale, lab) for k, col, scale, lab in panels})
+        axes[panels[0][0]].set_title("the last run held", fontsize="medium")
+    return fig
