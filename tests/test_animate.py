@@ -55,25 +55,30 @@ def _inside(poly_px, shape, shrink):
 def _check_first_frame(frame, info, result):
     h, w = frame.shape[:2]
     xmin, xmax, ymin, ymax = info.views[0]
+    left, bottom, aw, ah = info.axes_box  # the map axes, origin at the bottom left of the frame
 
     def to_px(pts):
-        return np.column_stack([(pts[:, 0] - xmin) / (xmax - xmin) * w, (ymax - pts[:, 1]) / (ymax - ymin) * h])
+        return np.column_stack([left + (pts[:, 0] - xmin) / (xmax - xmin) * aw,
+                                h - bottom - (pts[:, 1] - ymin) / (ymax - ymin) * ah])
 
     d = result
-    tw = info.track_width
-    body_w = VEH.gauge - tw
+    # the vehicle's own track widths (paper-fig5: b1 = b2 = 0.10 m, its TOML), not a fraction of the gauge
+    assert info.track_width == (VEH.front.track_width, VEH.rear.track_width) == (0.10, 0.10)
     masks = {}
-    for name, (x, y, th, L) in {"front": (d["x1_m"][0], d["y1_m"][0], d["theta1_rad"][0], VEH.L1),
-                                "rear": (d["x2_m"][0], d["y2_m"][0], d["theta2_rad"][0], VEH.L2)}.items():
-        body = to_px(_corners(x, y, th, L, body_w))
+    for name, (x, y, th, L, tw) in {"front": (d["x1_m"][0], d["y1_m"][0], d["theta1_rad"][0], VEH.L1, VEH.b1),
+                                    "rear": (d["x2_m"][0], d["y2_m"][0], d["theta2_rad"][0], VEH.L2, VEH.b2)}.items():
+        body = to_px(_corners(x, y, th, L, VEH.gauge - tw))
         masks[name] = (_inside(body, (h, w), 0.8), _inside(body, (h, w), 1.25))
         for side in (1, -1):  # both tracks of the unit: track colour inside their rectangles
             track = _inside(to_px(_corners(x, y, th, L, tw, side * VEH.gauge / 2)), (h, w), 0.7)
             assert track.sum() > 20
             dist = np.linalg.norm(frame[track].astype(float) - _rgb(TRACK_COLOR), axis=1)
             assert np.mean(dist < 40) > 0.9, f"{name} track {side}"
+    rows, cols = np.mgrid[0:h, 0:w]
+    in_map = (cols >= left) & (cols < left + aw) & (rows >= h - bottom - ah) & (rows < h - bottom)  # not the key
     for name, colour in (("front", FRONT_COLOR), ("rear", REAR_COLOR)):
         core, halo = masks[name]
+        halo = halo | ~in_map
         assert core.sum() > 200  # the unit covers a real area at this scale
         near = np.linalg.norm(frame.astype(float) - _rgb(colour), axis=-1) < 40
         assert np.mean(near[core]) > 0.95, f"{name} body not drawn where the geometry puts it"

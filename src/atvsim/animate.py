@@ -6,8 +6,11 @@ width, centred on the unit's CG at +-B/2), the articulation joint, the
 articulation angle (an arc between the two unit axes, and its value), the
 path the two CGs have traced so far, and the time and forward speed.
 
-The track width is not a vehicle parameter yet: it is drawn as
-`TRACK_WIDTH_FRACTION` of the gauge (``track_width=`` overrides it, m).
+The tracks are drawn to scale with the vehicle's track widths (``track_width`` of each unit,
+b1 and b2); a vehicle without them has its tracks drawn `TRACK_WIDTH_FRACTION` of the gauge
+wide, and the key says so (``track_width=`` overrides both, m). The time, speed and angle sit in a
+strip above the map, the key (units, tracks, joint, paths, grid spacing) in a strip below it, so
+no text runs over the paths. `snapshot` draws one frame as a Figure (for a paper or a check).
 
 Frames are spaced ``speedup / fps`` seconds of simulated time apart; by
 default ``speedup`` is chosen so that the whole run takes at most
@@ -31,10 +34,10 @@ from . import _validate as v
 from .errors import ConfigError
 from .io import check_writable
 
-__all__ = ["animate", "AnimationInfo", "TRACK_WIDTH_FRACTION", "MAX_FRAMES", "FRONT_COLOR", "REAR_COLOR",
+__all__ = ["animate", "snapshot", "AnimationInfo", "TRACK_WIDTH_FRACTION", "MAX_FRAMES", "FRONT_COLOR", "REAR_COLOR",
            "TRACK_COLOR", "unit_outline"]
 
-#: Drawn track width as a fraction of the gauge B (the vehicle has no track-width field yet).
+#: Drawn track width as a fraction of the gauge B, for a vehicle without track widths.
 TRACK_WIDTH_FRACTION = 0.25
 #: Largest number of frames chosen by default (``speedup`` grows to fit the run).
 MAX_FRAMES = 150
@@ -66,9 +69,10 @@ class AnimationInfo:
     views : numpy.ndarray (frames, 4)
         Axes limits of each frame (xmin, xmax, ymin, ymax), m.
     axes_box : tuple of float
-        The axes' extent in pixels (left, bottom, width, height), origin at the bottom left.
-    track_width : float
-        Drawn track width, m.
+        The map axes' extent in pixels (left, bottom, width, height), origin at the bottom left
+        (the strips above and below it hold the text and the key).
+    track_width : tuple of float
+        Drawn track widths (front, rear), m.
     """
 
     path: Path
@@ -79,7 +83,7 @@ class AnimationInfo:
     times: np.ndarray
     views: np.ndarray
     axes_box: tuple[float, float, float, float]
-    track_width: float
+    track_width: tuple[float, float]
 
 
 def unit_outline(x: float, y: float, theta: float, length: float, width: float, offset: float = 0.0) -> np.ndarray:
@@ -172,7 +176,8 @@ def animate(
     window : float, optional
         Width of the follow window, m (default 4 x the vehicle's length).
     track_width : float, optional
-        Drawn track width, m (default `TRACK_WIDTH_FRACTION` x gauge).
+        Drawn width of all tracks, m (default: the vehicle's ``track_width`` of each unit, or
+        `TRACK_WIDTH_FRACTION` x gauge where the vehicle has none).
     force : bool, optional
         Overwrite an existing file (default True).
 
@@ -180,37 +185,17 @@ def animate(
     -------
     AnimationInfo
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.collections import LineCollection
-    from matplotlib.figure import Figure
-    from matplotlib.patches import Arc, Circle, Polygon
-
-    model = getattr(result, "model", None)
-    veh = getattr(model, "vehicle", None)
-    if getattr(result, "kind", "") != "dynamics" or getattr(result, "ntraces", 1) != 0 or veh is None:
-        raise ConfigError("result: expected the TimeResponse of one run of atvsim.simulate")
-    missing = [c for c in _NEEDED if c not in result]
-    if missing:
-        raise ConfigError(f"result: missing columns {', '.join(missing)}")
-    data = result
     p = Path(path)
     suffix = p.suffix.lower()
     fps = v.real("fps", fps, gt=0, le=120, unit="frames/s")
     _check_format(suffix)
-    w_px = v.integer("size[0]", size[0], ge=16, le=4096)
-    h_px = v.integer("size[1]", size[1], ge=16, le=4096)
+    veh, w_px, h_px = _checked(result, size, view, window)
     if suffix == ".mp4" and (w_px % 2 or h_px % 2):
         raise ConfigError(f"size = {tuple(size)!r}: an MP4 frame needs even width and height")
-    if view not in ("follow", "fit"):
-        raise ConfigError(f"view = {view!r}: expected 'follow' or 'fit'")
-    B = veh.gauge
-    tw = TRACK_WIDTH_FRACTION * B if track_width is None else v.real("track_width", track_width, gt=0, le=B, unit="m")
-    L1, L2 = veh.L1, veh.L2
-    length = 0.5 * L1 + veh.L1H + veh.L2H + 0.5 * L2
-    win = 4.0 * length if window is None else v.real("window", window, gt=0, unit="m")
+    widths = _track_widths(veh, track_width)
     check_writable(p, force=force)
 
-    t = np.asarray(data["t_s"], dtype=float)
+    t = np.asarray(result["t_s"], dtype=float)
     t0, t1 = float(t[0]), float(t[-1])
     duration = t1 - t0
     if speedup is None:
@@ -218,24 +203,129 @@ def animate(
     speedup = v.real("speedup", speedup, gt=0, unit="")
     n_frames = int(math.floor(duration * fps / speedup + 1e-9)) + 1
     times = t0 + np.arange(n_frames) * speedup / fps
-    col = {k: np.interp(times, t, np.asarray(data[k], dtype=float)) for k in _NEEDED[1:]}
+    fig, ax, draw, views = _scene(result, veh, times, widths, (w_px, h_px), view, window)
+    frames: list[np.ndarray] = []
+    for k in range(n_frames):
+        draw(k)
+        fig.canvas.draw()
+        frames.append(np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy())
+    tmp = p.with_name(f".{p.stem}.part{suffix}")
+    p.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        (_write_gif if suffix == ".gif" else _write_mp4)(tmp, frames, fps)
+        os.replace(tmp, p)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    bb = ax.get_window_extent()
+    return AnimationInfo(path=p, frames=n_frames, fps=fps, size=(w_px, h_px), speedup=float(speedup), times=times,
+                         views=views, axes_box=(float(bb.x0), float(bb.y0), float(bb.width), float(bb.height)),
+                         track_width=widths)
 
+
+def _checked(result: Any, size: tuple[int, int], view: str, window: float | None) -> tuple[Any, int, int]:
+    model = getattr(result, "model", None)
+    veh = getattr(model, "vehicle", None)
+    if getattr(result, "kind", "") != "dynamics" or getattr(result, "ntraces", 1) != 0 or veh is None:
+        raise ConfigError("result: expected the TimeResponse of one run of atvsim.simulate")
+    missing = [c for c in _NEEDED if c not in result]
+    if missing:
+        raise ConfigError(f"result: missing columns {', '.join(missing)}")
+    w_px = v.integer("size[0]", size[0], ge=16, le=4096)
+    h_px = v.integer("size[1]", size[1], ge=16, le=4096)
+    if view not in ("follow", "fit"):
+        raise ConfigError(f"view = {view!r}: expected 'follow' or 'fit'")
+    if window is not None:
+        v.real("window", window, gt=0, unit="m")
+    return veh, w_px, h_px
+
+
+def _track_widths(veh: Any, track_width: float | None) -> tuple[float, float]:
+    """Drawn (front, rear) track widths, m: the given one, the vehicle's, or the assumed fraction of the gauge."""
+    B = veh.gauge
+    if track_width is not None:
+        tw = v.real("track_width", track_width, gt=0, le=B, unit="m")
+        return tw, tw
+    return tuple(float(b) if b is not None else TRACK_WIDTH_FRACTION * B for b in (veh.b1, veh.b2))  # type: ignore
+
+
+def snapshot(result: Any, time: float | None = None, *, size: tuple[int, int] = (640, 480), view: str = "follow",
+             window: float | None = None, track_width: float | None = None) -> Any:
+    """One frame of `animate` as a matplotlib Figure (Agg canvas, drawn), at ``time`` (default: the end).
+
+    Parameters
+    ----------
+    result : TimeResponse
+        A dynamic run (`atvsim.simulate`), with its vehicle.
+    time : float, optional
+        Simulated time of the frame, s (default the last).
+    size, view, window, track_width
+        As in `animate`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    veh, w_px, h_px = _checked(result, size, view, window)
+    t = np.asarray(result["t_s"], dtype=float)
+    when = float(t[-1]) if time is None else v.real("time", time, ge=float(t[0]), le=float(t[-1]), unit="s")
+    fig, _, draw, _ = _scene(result, veh, np.array([when]), _track_widths(veh, track_width), (w_px, h_px), view,
+                             window)
+    draw(0)
+    fig.canvas.draw()
+    return fig
+
+
+def _key(fig: Any, veh: Any, widths: tuple[float, float], step: float, font: float) -> None:
+    """The key below the map: units, tracks (their widths, or that they are assumed), joint, paths, grid."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    given = veh.b1 is not None and veh.b2 is not None
+    tracks = (f"tracks, {widths[0]:g} / {widths[1]:g} m wide" if widths[0] != widths[1] else
+              f"tracks, {widths[0]:g} m wide") + ("" if given else " (assumed)")
+    handles = [Patch(color=FRONT_COLOR, label="front unit"), Patch(color=REAR_COLOR, label="rear unit"),
+               Patch(color=TRACK_COLOR, label=tracks),
+               Line2D([], [], color="black", lw=1.5, marker="o", mfc="white", mec="black", label="joint, CG links"),
+               Line2D([], [], color=FRONT_COLOR, lw=1.0, label="front CG path"),
+               Line2D([], [], color=REAR_COLOR, lw=1.0, ls="--", label="rear CG path"),
+               Line2D([], [], color="#d0d0d0", lw=0.8, label=f"grid {step:g} m")]
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=font, frameon=False, borderaxespad=0.2,
+               handlelength=1.5, columnspacing=1.0, handletextpad=0.4, labelspacing=0.2)
+
+
+def _scene(result: Any, veh: Any, times: np.ndarray, widths: tuple[float, float], size: tuple[int, int], view: str,
+           window: float | None) -> tuple[Any, Any, Any, np.ndarray]:
+    """The figure of the animation and ``draw(k)``, which poses it at ``times[k]``; (fig, map axes, draw, views)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import LineCollection
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Arc, Circle, Polygon
+
+    t = np.asarray(result["t_s"], dtype=float)
+    run = {k: np.asarray(result[k], dtype=float) for k in _NEEDED[1:]}
+    col = {k: np.interp(times, t, run[k]) for k in _NEEDED[1:]}
+    w_px, h_px = size
+    B, L1, L2 = veh.gauge, veh.L1, veh.L2
+    length = 0.5 * L1 + veh.L1H + veh.L2H + 0.5 * L2
+    win = 4.0 * length if window is None else v.real("window", window, gt=0, unit="m")
     dpi = 100.0
     fig = Figure(figsize=(w_px / dpi, h_px / dpi), dpi=dpi)
     FigureCanvasAgg(fig)
-    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
-    ax.set_axis_off()  # tick labels of a moving view cost most of a frame: a grid and a scale bar instead
+    font = 8.0 * min(w_px / 640.0, h_px / 480.0)
+    top, bottom = 2.6 * font / 72.0 * dpi / h_px, 4.4 * font / 72.0 * dpi / h_px  # strips: one and two text lines
+    ax = fig.add_axes((0.0, bottom, 1.0, 1.0 - top - bottom))
+    ax.set_axis_off()  # tick labels of a moving view cost most of a frame: a grid and its spacing instead
     (path1,) = ax.plot([], [], color=FRONT_COLOR, lw=1.0)
     (path2,) = ax.plot([], [], color=REAR_COLOR, lw=1.0, ls="--")
-    body_w = max(B - tw, 1e-3)
     patches = []
-    for colour in (FRONT_COLOR, REAR_COLOR):
+    for colour, tw in zip((FRONT_COLOR, REAR_COLOR), widths):
         body = Polygon(np.zeros((4, 2)), closed=True, facecolor=colour, edgecolor="none", zorder=3)
         left = Polygon(np.zeros((4, 2)), closed=True, facecolor=TRACK_COLOR, edgecolor="none", zorder=3)
         right = Polygon(np.zeros((4, 2)), closed=True, facecolor=TRACK_COLOR, edgecolor="none", zorder=3)
         for patch in (body, left, right):
             ax.add_patch(patch)
-        patches.append((body, left, right))
+        patches.append((body, left, right, tw))
     (bar,) = ax.plot([], [], color="black", lw=1.5, zorder=2)  # CG - joint - CG, under the bodies
     joint = Circle((0, 0), 0.12 * B, facecolor="white", edgecolor="black", lw=1.0, zorder=5)
     ax.add_patch(joint)
@@ -243,11 +333,11 @@ def animate(
     r_arc = 0.8 * gap if gap > 0.2 * B else 0.4 * B
     arc = Arc((0, 0), 2 * r_arc, 2 * r_arc, color="black", lw=1.2, zorder=5)
     ax.add_patch(arc)
-    label = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", ha="left", fontsize=9, zorder=6)
-    x_all = np.concatenate([col["x1_m"], col["x2_m"]])
-    y_all = np.concatenate([col["y1_m"], col["y2_m"]])
-    aspect = h_px / w_px
-    views = np.zeros((n_frames, 4))
+    label = fig.text(0.01, 1.0 - 0.5 * top, "", va="center", ha="left", fontsize=font, family="monospace")
+    x_all = np.concatenate([run["x1_m"], run["x2_m"]])
+    y_all = np.concatenate([run["y1_m"], run["y2_m"]])
+    aspect = (1.0 - top - bottom) * h_px / w_px
+    views = np.zeros((len(times), 4))
     # world grid (fixed in the ground frame), spacing 1-2-5 x 10^k m for about 8 lines across the window
     span = win if view == "follow" else max(float(np.ptp(x_all)), float(np.ptp(y_all)) / aspect) + 2 * length
     raw = span / 8.0
@@ -259,8 +349,7 @@ def animate(
     gy = np.arange(math.floor(lo_y / step), math.ceil(hi_y / step) + 1) * step
     segs = [[(x, lo_y), (x, hi_y)] for x in gx] + [[(lo_x, y), (hi_x, y)] for y in gy]
     ax.add_collection(LineCollection(segs, colors="#d0d0d0", linewidths=0.5, zorder=0))
-    ax.text(0.98, 0.02, f"grid {step:g} m", transform=ax.transAxes, ha="right", va="bottom", fontsize=8,
-            color="#606060")
+    _key(fig, veh, widths, step, font)
 
     def set_view(k: int) -> None:
         if view == "fit":
@@ -279,8 +368,8 @@ def animate(
     def draw(k: int) -> None:
         x1, y1, th1 = col["x1_m"][k], col["y1_m"][k], col["theta1_rad"][k]
         x2, y2, th2 = col["x2_m"][k], col["y2_m"][k], col["theta2_rad"][k]
-        for (body, left, right), (x, y, th, L) in zip(patches, ((x1, y1, th1, L1), (x2, y2, th2, L2))):
-            body.set_xy(unit_outline(x, y, th, L, body_w))
+        for (body, left, right, tw), (x, y, th, L) in zip(patches, ((x1, y1, th1, L1), (x2, y2, th2, L2))):
+            body.set_xy(unit_outline(x, y, th, L, max(B - tw, 1e-3)))
             left.set_xy(unit_outline(x, y, th, L, tw, 0.5 * B))
             right.set_xy(unit_outline(x, y, th, L, tw, -0.5 * B))
         jx, jy = x1 - veh.L1H * math.cos(th1), y1 - veh.L1H * math.sin(th1)
@@ -291,25 +380,10 @@ def animate(
         a_deg = math.degrees(col["alpha_rad"][k])
         base = math.degrees(th2)
         arc.theta1, arc.theta2 = (base, base + a_deg) if a_deg >= 0 else (base + a_deg, base)
-        path1.set_data(col["x1_m"][: k + 1], col["y1_m"][: k + 1])
-        path2.set_data(col["x2_m"][: k + 1], col["y2_m"][: k + 1])
-        label.set_text(f"t = {times[k]:6.2f} s    v = {col['v1x_m_s'][k]:6.3f} m/s    alpha = {a_deg:5.1f} deg")
+        n = int(np.searchsorted(t, times[k], side="right"))  # the run's own points up to this frame
+        path1.set_data(np.append(run["x1_m"][:n], x1), np.append(run["y1_m"][:n], y1))
+        path2.set_data(np.append(run["x2_m"][:n], x2), np.append(run["y2_m"][:n], y2))
+        label.set_text(f"t = {times[k]:6.2f} s   v1x = {col['v1x_m_s'][k]:6.3f} m/s   alpha = {a_deg:5.1f} deg")
         set_view(k)
 
-    frames: list[np.ndarray] = []
-    for k in range(n_frames):
-        draw(k)
-        fig.canvas.draw()
-        frames.append(np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy())
-    tmp = p.with_name(f".{p.stem}.part{suffix}")
-    p.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        (_write_gif if suffix == ".gif" else _write_mp4)(tmp, frames, fps)
-        os.replace(tmp, p)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    bb = ax.get_window_extent()
-    return AnimationInfo(path=p, frames=n_frames, fps=fps, size=(w_px, h_px), speedup=float(speedup), times=times,
-                         views=views, axes_box=(float(bb.x0), float(bb.y0), float(bb.width), float(bb.height)),
-                         track_width=tw)
+    return fig, ax, draw, views
