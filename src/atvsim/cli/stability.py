@@ -36,8 +36,9 @@ def register(sub: Any) -> None:
     st.add_argument("--kd", type=float, default=200.0, help="servo damping, N m s/rad (default 200)")
     st.add_argument("--formulation", choices=FORMULATIONS, default="consistent")
     st.add_argument("--format", choices=("csv", "json"), default="csv")
-    st.add_argument("--plot", help="PNG file: the eigenvalues in the complex plane coloured by speed")
-    st.add_argument("--xlim", help="real-axis range of the plot, 1/s: MIN,MAX (e.g. -2,0.5 to see the slow modes)")
+    st.add_argument("--plot", help="PNG file: the eigenvalues in the complex plane, coloured and sized by speed")
+    st.add_argument("--xlim", help="real-axis range of the plot, 1/s: MIN,MAX (default: the slow modes; the fast "
+                    "ones are counted in a note)")
     st.add_argument("--force", action="store_true", help="overwrite an existing plot")
     st.set_defaults(func=cmd_stability)
 

@@ -131,11 +131,14 @@ STEADY_CAPTION = ("Firm ground: lateral friction at 5 road wheels per side. At 1
                   "0.69-0.76 rad) M has kinks. Soft ground spreads the load: smooth curves. See REPORT.md.")
 
 
-def steady_data(vehicle: Vehicle) -> pd.DataFrame:
-    """Steady turns with slip at 1 m/s on firm and soft ground beside the kinematic radii (Fig. 5 extended)."""
+def steady_data(vehicle: Vehicle, n: int = 31) -> pd.DataFrame:
+    """Steady turns with slip at 1 m/s on firm and soft ground beside the kinematic radii (Fig. 5 extended).
+
+    ``n`` angles from 0.05 to 0.8 rad (a smaller ``n`` for a quick look).
+    """
     frames = []
     for name in ("firm", "soft"):
-        df = steady_sweep(vehicle, load_terrain(name), np.linspace(0.05, 0.8, 31), [PAPER_SPEED])
+        df = steady_sweep(vehicle, load_terrain(name), np.linspace(0.05, 0.8, n), [PAPER_SPEED])
         df.insert(0, "terrain", name)
         frames.append(df)
     return pd.concat(frames, ignore_index=True)
@@ -152,11 +155,11 @@ def _plot_steady(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     return fig
 
 
-def skid_data(vehicle: Vehicle) -> pd.DataFrame:
-    """Articulated vs skid steering power at the same radius, 1 m/s, firm and soft ground."""
+def skid_data(vehicle: Vehicle, n: int = 15) -> pd.DataFrame:
+    """Articulated vs skid steering power at the same radius, 1 m/s, firm and soft ground (``n`` angles, 0.1-0.8 rad)."""
     frames = []
     for name in ("firm", "soft"):
-        df = skid_comparison(vehicle, load_terrain(name), np.linspace(0.1, 0.8, 15), PAPER_SPEED)
+        df = skid_comparison(vehicle, load_terrain(name), np.linspace(0.1, 0.8, n), PAPER_SPEED)
         df.insert(0, "terrain", name)
         frames.append(df)
     return pd.concat(frames, ignore_index=True)
@@ -295,11 +298,24 @@ def _formulation_note(vehicle: Vehicle) -> str:
             "agree at walking pace and part above about 1 m/s.")
 
 
+#: Unit of the paper symbols (`Vehicle.symbols`) by their letter: masses m, inertias I (yaw) and
+#: J (track), road-wheel counts n; every other symbol is a length, m.
+SYMBOL_UNITS = {"m": "kg", "I": "kg m^2", "J": "kg m^2", "n": "-"}
+
+
+def symbol_unit(symbol: str) -> str:
+    """The unit of a paper symbol (``m1`` kg, ``I1z`` and ``Jt1`` kg m^2, ``n1`` -, lengths m)."""
+    return SYMBOL_UNITS.get(symbol[0], "m")
+
+
+def parameter_rows(vehicle: Vehicle) -> str:
+    """The rows ``| symbol | value | unit |`` of the vehicle's paper symbols (Markdown)."""
+    return "\n".join(f"| {k} | {val:.6g} | {symbol_unit(k)} |" for k, val in vehicle.symbols().items())
+
+
 def report_markdown(vehicle: Vehicle, written: Sequence[str]) -> str:
     """The text of REPORT.md for a reproduction with ``vehicle``."""
-    sym = vehicle.symbols()
-    units = {"m1": "kg", "m2": "kg", "I1z": "kg m^2", "I2z": "kg m^2", "n1": "-", "n2": "-"}
-    prows = "\n".join(f"| {k} | {val:.6g} | {units.get(k, 'm')} |" for k, val in sym.items())
+    prows = parameter_rows(vehicle)
     return f"""# atvsim reproduction of the seed paper's Figs. 5-7 (and beyond)
 
 Vehicle: `{vehicle.name}`. Source: {vehicle.source}.

@@ -41,6 +41,7 @@ from ..model.vehicle import Vehicle, preset
 from ..plot import legend_outside, new_figure, plain_log_axis, save_png
 from ..sim.assembly import Model
 from ..sim.simulation import simulate
+from .figures import parameter_rows
 
 __all__ = ["SOILS", "RULES", "reproduce_soils", "drawbar_data", "steady_data", "skid_data", "fig7_soil_data",
            "report_markdown", "WATANABE_KITANO"]
@@ -251,10 +252,7 @@ def _soil_table(soils: Sequence[str]) -> str:
 
 
 def _vehicle_table(vehicle: Vehicle) -> str:
-    units = {"m1": "kg", "m2": "kg", "I1z": "kg m^2", "I2z": "kg m^2", "n1": "-", "n2": "-", "Jt1": "kg m^2",
-             "Jt2": "kg m^2"}
-    rows = "\n".join(f"| {k} | {val:.6g} | {units.get(k, 'm')} |" for k, val in vehicle.symbols().items())
-    return "| symbol | value | unit |\n|---|---|---|\n" + rows + "\n"
+    return "| symbol | value | unit |\n|---|---|---|\n" + parameter_rows(vehicle) + "\n"
 
 
 def _drawbar_spots(df: pd.DataFrame) -> str:
