@@ -93,9 +93,16 @@ def _figure_of(mosaic: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
 
 def _time_panels(axes: Any, run: Any, names: Any, settle: float | None = None) -> None:
     """One quantity per panel against time (its own unit), the recorded part shaded."""
+    import numpy as np
+
     for key, (col, scale, label) in names.items():
         ax = axes[key]
-        ax.plot(run.time, run[col] * scale, color="C0")
+        y = np.asarray(run[col], dtype=float) * scale
+        ax.plot(run.time, y, color="C0")
+        lo, hi = float(np.nanmin(y)), float(np.nanmax(y))
+        if hi - lo <= 1e-9 * max(1.0, abs(lo), abs(hi)):  # constant to rounding: a readable range around it
+            pad = max(0.05 * abs(0.5 * (lo + hi)), 0.01)
+            ax.set_ylim(0.5 * (lo + hi) - pad, 0.5 * (lo + hi) + pad)
         ax.set_ylabel(label)
         ax.set_xlabel("t / s")
         ax.ticklabel_format(axis="y", useOffset=False)  # a constant trace: plain ticks, no "1e-13 + 0.0545"
