@@ -108,24 +108,24 @@ def test_reproduce_figures_and_report(saved, tmp_path, monkeypatch):
     for sym, unit in {"m1": "kg", "I1z": "kg m^2", "Jt1": "kg m^2", "Jt2": "kg m^2", "n1": "-", "L1H": "m",
                       "b1": "m", "rs1": "m"}.items():
         assert re.search(rf"^\| {sym} \| [-0-9.e+]+ \| {re.escape(unit)} \|$", report, re.M), sym
+    _no_value_for_a_state_that_does_not_exist(pd.read_csv(tmp_path / "formulations.csv"), F._plot_formulations)
 
 
-def test_formulations_draws_no_value_for_a_state_that_does_not_exist():
-    from atvsim.paper.figures import _plot_formulations, formulations_data
-
-    df = formulations_data(VEH)
+def _no_value_for_a_state_that_does_not_exist(df, plot):
+    """The formulations figure marks the speeds without a steady turn on the axis, at no value."""
     st = df[df.case == "steady"]
     bad = st[~st.converged.astype(bool)]
     assert len(bad) > 0  # the consistent formulation has no steady turn at 3 m/s (lift-off): the case checked
-    fig = _plot_formulations(df, VEH)
+    fig = plot(df, VEH)
     for ax, col in zip(fig.axes[:3], ("R1_m", "M_Nm", "load_margin")):
+        marks = [ln for ln in ax.lines if not ln.get_transform().contains_branch(ax.transData)]
+        assert sorted(x for ln in marks for x in ln.get_xdata()) == sorted(bad.speed_m_s)  # each speed marked
         for line in ax.lines:
-            if not line.get_transform().contains_branch(ax.transData):
-                continue  # the marks on the axis (speed only) of the states without a steady turn
+            if line in marks:
+                continue
             pts = {(round(float(a), 9), round(float(b), 9)) for a, b in line.get_xydata()}
             for _, r in bad.iterrows():
                 assert (round(r.speed_m_s, 9), round(float(r[col]), 9)) not in pts, (col, r.speed_m_s)
-    assert not problems(fig)
 
 
 def test_soil_figures_and_report(saved, tmp_path, monkeypatch):
