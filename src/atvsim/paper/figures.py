@@ -78,7 +78,7 @@ def _plot5(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     fig, axes = new_figure(1, 3, figsize=(12, 3.6))
     spec = [("R1_m", r"$R_1$ / m", "(a) $R_1$ vs. $\\alpha$"),
             ("R2_m", r"$R_2$ / m", "(b) $R_2$ vs. $\\alpha$"),
-            ("R1_over_R2", r"$R_1/R_2$", "(c) $R_1/R_2$ vs. $\\alpha$")]
+            ("R1_over_R2", r"$R_1/R_2$ / 1", "(c) $R_1/R_2$ vs. $\\alpha$")]
     for ax, (col, ylabel, title) in zip(axes, spec):
         ax.plot(df["alpha_rad"], df[col])
         ax.set_xlabel(r"steering angle $\alpha$ / rad")
@@ -131,11 +131,14 @@ STEADY_CAPTION = ("Firm ground: lateral friction at 5 road wheels per side. At 1
                   "0.69-0.76 rad) M has kinks. Soft ground spreads the load: smooth curves. See REPORT.md.")
 
 
-def steady_data(vehicle: Vehicle) -> pd.DataFrame:
-    """Steady turns with slip at 1 m/s on firm and soft ground beside the kinematic radii (Fig. 5 extended)."""
+def steady_data(vehicle: Vehicle, n: int = 31) -> pd.DataFrame:
+    """Steady turns with slip at 1 m/s on firm and soft ground beside the kinematic radii (Fig. 5 extended).
+
+    ``n`` angles from 0.05 to 0.8 rad (a smaller ``n`` for a quick look).
+    """
     frames = []
     for name in ("firm", "soft"):
-        df = steady_sweep(vehicle, load_terrain(name), np.linspace(0.05, 0.8, 31), [PAPER_SPEED])
+        df = steady_sweep(vehicle, load_terrain(name), np.linspace(0.05, 0.8, n), [PAPER_SPEED])
         df.insert(0, "terrain", name)
         frames.append(df)
     return pd.concat(frames, ignore_index=True)
@@ -152,11 +155,11 @@ def _plot_steady(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     return fig
 
 
-def skid_data(vehicle: Vehicle) -> pd.DataFrame:
-    """Articulated vs skid steering power at the same radius, 1 m/s, firm and soft ground."""
+def skid_data(vehicle: Vehicle, n: int = 15) -> pd.DataFrame:
+    """Articulated vs skid steering power at the same radius, 1 m/s, firm and soft ground (``n`` angles, 0.1-0.8 rad)."""
     frames = []
     for name in ("firm", "soft"):
-        df = skid_comparison(vehicle, load_terrain(name), np.linspace(0.1, 0.8, 15), PAPER_SPEED)
+        df = skid_comparison(vehicle, load_terrain(name), np.linspace(0.1, 0.8, n), PAPER_SPEED)
         df.insert(0, "terrain", name)
         frames.append(df)
     return pd.concat(frames, ignore_index=True)
@@ -169,7 +172,7 @@ def _plot_skid(df: pd.DataFrame, vehicle: Vehicle) -> Any:
         ax.plot(ok.R1_m, ok.power_ratio_skid_over_articulated, "o-", ms=3, label=f"{name} ground")
     ax.axhline(1.0, color="k", lw=0.6)
     ax.set_xlabel("turning radius of the front CG $R_1$ / m")
-    ax.set_ylabel("power ratio skid / articulated")
+    ax.set_ylabel(r"power ratio $P_\mathrm{skid}/P_\mathrm{articulated}$ / 1")
     ax.set_title(f"Skid vs articulated steering, {vehicle.name or 'vehicle'}, {PAPER_SPEED:g} m/s",
                  fontsize="medium")
     ax.grid(True, lw=0.3)
@@ -219,15 +222,16 @@ def _plot_formulations(df: pd.DataFrame, vehicle: Vehicle) -> Any:
         bad = b[~b.converged.astype(bool)]
         for ax, col in zip(axes[0], ("R1_m", "M_Nm", "load_margin")):
             ax.plot(ok.speed_m_s, ok[col], style, ms=4, color=colours[form], label=form)
-            if len(bad):
-                ax.plot(bad.speed_m_s, bad[col], "x", ms=8, color=colours[form],
-                        label=f"{form}: no steady state (lift-off)")
+            if len(bad):  # no steady state, so no value: the speed is marked on the axis, not at a value
+                ax.plot(bad.speed_m_s, np.zeros(len(bad)), "x", ms=8, mew=1.5, color=colours[form], clip_on=False,
+                        transform=ax.get_xaxis_transform(), label=f"{form}: no steady state at this speed (lift-off)")
     axes[0, 0].set_ylabel("steady $R_1$ / m")
     axes[0, 1].set_ylabel("steady steer moment M / (N m)")
-    axes[0, 2].set_ylabel("min. load / mean load")
+    axes[0, 2].set_ylabel("load margin / 1")
     for ax in axes[0]:
         ax.set_xlabel("speed / (m/s)")
         ax.set_title(r"steady turn, $\alpha = \pi/4$, soft ground", fontsize="small")
+    axes[0, 2].set_title("steady turn: least track load / mean", fontsize="small")
     f7 = df[df.case == "fig7"]
     for (form, sp), b in f7.groupby(["formulation", "speed_m_s"], sort=False):
         style = dict(color=colours[form], ls="-" if sp == 1.0 else ":", lw=1.6 if form == "consistent" else 1.1)
@@ -243,7 +247,7 @@ def _plot_formulations(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     for ax in axes[1, 1:]:
         ax.set_xlabel("t / s")
     for ax in axes[1]:
-        ax.set_title("Fig. 7 ramp, T_alpha = 10 s, soft ground", fontsize="small")
+        ax.set_title(r"Fig. 7 ramp, $T_\alpha$ = 10 s, soft ground", fontsize="small")
     for ax in axes.flat:
         ax.grid(True, lw=0.3)
     legend_outside(axes[0, 2], fontsize="x-small")
@@ -294,11 +298,24 @@ def _formulation_note(vehicle: Vehicle) -> str:
             "agree at walking pace and part above about 1 m/s.")
 
 
+#: Unit of the paper symbols (`Vehicle.symbols`) by their letter: masses m, inertias I (yaw) and
+#: J (track), road-wheel counts n; every other symbol is a length, m.
+SYMBOL_UNITS = {"m": "kg", "I": "kg m^2", "J": "kg m^2", "n": "-"}
+
+
+def symbol_unit(symbol: str) -> str:
+    """The unit of a paper symbol (``m1`` kg, ``I1z`` and ``Jt1`` kg m^2, ``n1`` -, lengths m)."""
+    return SYMBOL_UNITS.get(symbol[0], "m")
+
+
+def parameter_rows(vehicle: Vehicle) -> str:
+    """The rows ``| symbol | value | unit |`` of the vehicle's paper symbols (Markdown)."""
+    return "\n".join(f"| {k} | {val:.6g} | {symbol_unit(k)} |" for k, val in vehicle.symbols().items())
+
+
 def report_markdown(vehicle: Vehicle, written: Sequence[str]) -> str:
     """The text of REPORT.md for a reproduction with ``vehicle``."""
-    sym = vehicle.symbols()
-    units = {"m1": "kg", "m2": "kg", "I1z": "kg m^2", "I2z": "kg m^2", "n1": "-", "n2": "-"}
-    prows = "\n".join(f"| {k} | {val:.6g} | {units.get(k, 'm')} |" for k, val in sym.items())
+    prows = parameter_rows(vehicle)
     return f"""# atvsim reproduction of the seed paper's Figs. 5-7 (and beyond)
 
 Vehicle: `{vehicle.name}`. Source: {vehicle.source}.
