@@ -3,6 +3,13 @@ site_description: Kinematics and dynamics of articulated tracked vehicles
 repo_url: https://github.com/atvsim/atvsim
 docs_dir: docs
 strict: true
+# docs/gen: the generator of the result numbers, tables and figures (python docs/gen/generate.py);
+# docs/generated: what it wrote, included by the pages (snippets) or filled in by the hook (numbers).
+hooks:
+  - docs/gen/hooks.py
+exclude_docs: |
+  /gen/
+  /generated/
 theme:
   name: material
   features:
@@ -14,9 +21,14 @@ markdown_extensions:
       permalink: true
   - tables
   - pymdownx.superfences
+  - pymdownx.arithmatex:
+      generic: true
   - pymdownx.snippets:
       base_path: ["."]
       check_paths: true
+extra_javascript:
+  - javascripts/mathjax.js
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
 plugins:
   - search
   - mkdocstrings:
@@ -32,6 +44,7 @@ plugins:
             filters: ["!^_"]
 nav:
   - Getting started: index.md
+  - Answers to common questions: answers.md
   - Architecture: architecture.md
   - Theory: theory.md
   - Terramechanics (soils): terramechanics.md
@@ -48,6 +61,7 @@ nav:
       - Describing a model: api/model.md
       - Running a simulation: api/simulation.md
       - Kinematics, paths, steady turning: api/analysis.md
+      - Soils (terramechanics): api/soil.md
       - Linearisation, stepping, FMU, animation: api/interop.md
       - The seed paper: api/paper.md
       - Compiled core: api/core.md

@@ -164,7 +164,8 @@ def test_every_docs_page_is_in_the_nav():
                 else:
                     yield val
     listed = set(pages(nav))
-    on_disk = {str(p.relative_to(ROOT / "docs")) for p in (ROOT / "docs").rglob("*.md")}
+    on_disk = {str(p.relative_to(ROOT / "docs")) for p in (ROOT / "docs").rglob("*.md")
+               if p.relative_to(ROOT / "docs").parts[0] not in ("gen", "generated")}  # the generator's files
     assert on_disk == listed, on_disk ^ listed
     assert sys.version_info >= (3, 11)
 

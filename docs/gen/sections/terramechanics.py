@@ -1,0 +1,79 @@
+"""docs/terramechanics.md: drawbar pull on the shipped soils, articulated against skid steering on soils."""
+
+from __future__ import annotations
+
+from generate import Output, Workspace, md_table, section
+
+DRAWBAR_SOILS = (("dry-sand", "dry sand"), ("lete-sand", "LETE sand"), ("clayey-soil", "clayey soil"),
+                 ("snow-us", "snow (U.S.)"))
+DRAWBAR_SLIPS = (0.05, 0.1, 0.2, 0.5)
+
+
+def _g3(x: float) -> str:
+    """Three significant digits, never in exponent form (128, 10.9, 0.3)."""
+    return f"{float(f'{x:.3g}'):g}" if abs(x) < 1e5 else f"{x:.0f}"
+
+
+def _g2(x: float) -> str:
+    """Two significant digits, never in exponent form (1.1, 61, 550, 3200)."""
+    v = float(f"{x:.2g}")
+    return f"{v:.0f}" if abs(v) >= 100 else f"{v:g}"
+
+
+@section("terra.drawbar", ("terramechanics.md",))
+def drawbar(out: Output, ws: Workspace) -> None:
+    """drawbar_curve("paper-fig5", SOIL, slips): the drawbar pull and tractive efficiency at four slips."""
+    from atvsim.analysis.drawbar import drawbar_curve
+
+    rows = []
+    for soil, label in DRAWBAR_SOILS:
+        t = drawbar_curve("paper-fig5", soil, list(DRAWBAR_SLIPS))
+        cells = []
+        for k, (_, r) in enumerate(t.iterrows()):
+            dp, eta = r.drawbar_pull_N, r.tractive_efficiency
+            cells.append(f"DP {dp:.0f} N, eta {eta:.2f}" if k == 0 and not rows else f"{dp:.0f} N, {eta:.2f}")
+        first = t.iloc[0]
+        rows.append([label, *cells, f"{_g3(first.compaction_resistance_N)} N", f"{_g3(1e3 * first.sinkage_front_m)} mm"])
+    header = ["soil", *[f"slip {s:g}" if k == 0 else f"{s:g}" for k, s in enumerate(DRAWBAR_SLIPS)],
+              "compaction resistance", "sinkage"]
+    out.snippet("terra-drawbar", md_table(header, rows))
+
+
+@section("terra.skid", ("terramechanics.md",))
+def skid(out: Output, ws: Workspace) -> None:
+    """The soil study's articulated-vs-skid pairs (atvsim.paper.soils.skid_data, as atvsim reproduce soils)."""
+    import numpy as np
+
+    import atvsim
+    from atvsim.paper.soils import skid_data
+
+    df = skid_data(atvsim.preset("paper-fig5"))
+    ok = df[df.converged_articulated & df.converged_skid]
+    tq = ok.max_abs_torque_skid_Nm / ok.max_abs_torque_articulated_Nm
+    sl = ok.mean_abs_slip_skid / ok.mean_abs_slip_articulated
+    pw = ok.power_skid_W / ok.power_articulated_W
+    every = bool((tq > 1).all() and (sl > 1).all() and (pw > 1).all())
+    out.num("verdict", f"in all {len(ok)} pairs" if every and len(ok) == len(df) else
+            f"in {int(((tq > 1) & (sl > 1) & (pw > 1)).sum())} of the {len(df)} pairs")
+    out.num("R1_min", ok.R1_m.min(), ".1f")
+    out.num("R1_max", ok.R1_m.max(), ".1f")
+
+    def rng(x: object) -> str:
+        lo, hi = float(np.min(x)), float(np.max(x))
+        return f"{_g2(lo)} - {_g2(hi)}"
+
+    rows = []
+    for rule, label in (("equal", "equal belt speeds"), ("equal-torque", "equal sprocket torques")):
+        m = ok.rule == rule
+        rows.append([label, rng(tq[m]), rng(sl[m]), rng(pw[m])])
+    out.snippet("terra-skid", md_table(["articulated rule", "largest torque, skid / articulated",
+                                        "mean slip, skid / articulated", "sprocket power, skid / articulated"], rows))
+    r = ok[(ok.soil == "dry-sand") & (ok.rule == "equal")]
+    r = r.iloc[int(np.argmin(np.abs(r.alpha_rad - 0.3)))]
+    out.num("example.R1", r.R1_m, ".1f")
+    out.num("example.power_art", r.power_articulated_W, ".0f")
+    out.num("example.torque_art", r.max_abs_torque_articulated_Nm, ".1f")
+    out.num("example.slip_art", r.mean_abs_slip_articulated, ".3f")
+    out.num("example.power_skid", r.power_skid_W, ".0f")
+    out.num("example.torque_skid", r.max_abs_torque_skid_Nm, ".1f")
+    out.num("example.slip_skid", r.mean_abs_slip_skid, ".2f")

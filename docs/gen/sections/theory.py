@@ -1,0 +1,92 @@
+"""docs/theory.md: convergence of the friction smoothing, the paper's formulation against the consistent one."""
+
+from __future__ import annotations
+
+import math
+
+from generate import Output, Workspace, md_table, section
+
+#: (ground, alpha, the widths shown); the default width is set in bold, as the page's rule picks it.
+ROWS = (("firm", 0.1, (0.02, 1e-4, 2e-5)), ("firm", 0.5, (0.02, 2e-5)), ("soft", 0.1, (0.02, 2e-5)),
+        ("soft", 0.5, (0.02, 2e-5)))
+
+
+def _eps(e: float) -> str:
+    """A width as the page writes it: 0.02, 1e-4, 2e-5."""
+    return f"{e:g}" if e >= 1e-3 else f"{e:.0e}".replace("e-0", "e-")
+
+
+def _pct(a: float, b: float) -> float:
+    return 100.0 * abs(a - b) / abs(b)
+
+
+@section("theory.regularisation", ("theory.md",))
+def regularisation(out: Output, ws: Workspace) -> None:
+    """Steady turns (paper-fig5, 1 m/s) against eps and eps / 2, as benchmarks/study_regularisation.py part 1;
+    the Fig. 7 end point's move when the default eps is halved (part 2)."""
+    import dataclasses
+
+    import atvsim
+    from atvsim import FirmGround, SoftGround
+    from atvsim.model.terrain import DEFAULT_REGULARISATION_SPEED
+    from atvsim.sim.scenario import load_scenario
+
+    veh = atvsim.preset("paper-fig5")
+    rows = []
+    for ground, alpha, widths in ROWS:
+        cls = FirmGround if ground == "firm" else SoftGround
+        for eps in widths:
+            a = atvsim.steady_turn(veh, cls(regularisation_speed=eps), alpha, 1.0)
+            b = atvsim.steady_turn(veh, cls(regularisation_speed=eps / 2), alpha, 1.0)
+            ch = [_pct(a.R1, b.R1), _pct(a.D1, b.D1), _pct(a.steer_moment, b.steer_moment)]
+            default = eps == DEFAULT_REGULARISATION_SPEED
+            change = "< 1e-4 %" if max(ch) < 1e-4 else ", ".join(f"{c:.3g} %" for c in ch)
+            if default:
+                change = f"**{change}**"
+            rows.append([f"{ground}, {alpha:g}", f"**{_eps(eps)}**" if default else _eps(eps), f"{abs(a.R1):.3f}",
+                         f"{a.D1:.4f}", f"{a.steer_moment:.3f}", change])
+            if ground == "firm" and alpha == 0.1 and eps in (0.02, DEFAULT_REGULARISATION_SPEED):
+                out.num(f"firm01_R1_{'wide' if eps == 0.02 else 'default'}", abs(a.R1), ".2f")
+    out.snippet("theory-regularisation", md_table(["ground, alpha", "eps / (m/s)", "R1 / m", "D1 / m", "M / (N m)",
+                                                   "change of R1, D1, M"], rows))
+    wide, conv = out.numbers["theory.regularisation.firm01_R1_wide"], out.numbers[
+        "theory.regularisation.firm01_R1_default"]
+    out.num("firm01_R1_change", 100 * (wide["value"] - conv["value"]) / conv["value"], ".0f")
+
+    def end(name: str, eps: float) -> tuple[float, float]:
+        sc = load_scenario(ws.path / "examples" / f"{name}.toml")
+        model = sc.model(terrain=dataclasses.replace(sc.terrain, regularisation_speed=eps))
+        res = atvsim.simulate(model, sc.t_end, x0=sc.initial, options=sc.options, method="ros4")
+        return float(res["x1"][-1]), float(res["y1"][-1])
+
+    e = DEFAULT_REGULARISATION_SPEED
+    for name, key in (("fig7-ramp-firm", "firm"), ("fig7-ramp-soft", "soft")):
+        (xa, ya), (xb, yb) = end(name, e), end(name, e / 2)
+        move = math.hypot(xa - xb, ya - yb)
+        out.num(f"fig7_move_{key}", 100 * move / math.hypot(xb, yb), ".2g")
+        if key == "firm":
+            out.num("fig7_move_firm_mm", 1e3 * move, ".2f")
+            (xw, yw) = end(name, 0.02)
+            out.num("fig7_wide_firm_m", math.hypot(xw - xb, yw - yb), ".1f")
+
+
+@section("theory.formulations", ("theory.md",))
+def formulations(out: Output, ws: Workspace) -> None:
+    """The doubled centripetal term m1 v^2 / R1 at alpha = pi/4 and the steady R1 of both formulations at
+    3 m/s on soft ground (atvsim.paper.figures.formulations_data's steady case)."""
+    import atvsim
+    from atvsim.model.terrain import load_terrain
+
+    veh = atvsim.preset("paper-fig5")
+    r1 = float(atvsim.kinematics_table(veh, [math.pi / 4], 1.0).R1_m.iloc[0])
+    out.num("term_1", veh.m1 * 1.0**2 / r1, ".0f")
+    out.num("term_3", veh.m1 * 3.0**2 / r1, ".0f")
+    soft = load_terrain("soft")
+    out.num("lateral", soft.eps_steer * veh.m1 * 9.80665, ".0f")
+    paper = atvsim.steady_turn(veh, soft, math.pi / 4, 3.0, formulation="paper")
+    cons = atvsim.steady_turn(veh, soft, math.pi / 4, 3.0)
+    out.num("R1_paper_3", abs(paper.R1), ".1f")
+    out.num("R1_consistent_3", abs(cons.R1), ".1f")
+    out.num("consistent_3_state", "where the consistent model lifts off" if cons.reason == "lift-off" else
+            ("where the consistent model has no steady state: " + cons.reason if not cons.converged else
+             "a steady turn of the consistent model"))
