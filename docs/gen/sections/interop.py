@@ -55,7 +55,6 @@ def stability(out: Output, ws: Workspace) -> None:
     one = np.sort(table[table.speed_m_s == 1.0].real_1_s.to_numpy())
     slow1 = float(one[3])
     out.num("slow_per_speed", slow1, ".3f")
-    out.num("slow_1", slow1, ".4f")
     import atvsim
 
     from atvsim.core import state as S

@@ -54,7 +54,7 @@ def skid(out: Output, ws: Workspace) -> None:
 
 @section("steady.firm_d1", ("steady.md",))
 def firm_d1(out: Output, ws: Workspace) -> None:
-    """Where D1 sits on firm ground: at 1 m/s over 0.05-0.8 rad, and at 2 m/s over 0.5-0.8 rad (13 angles,
+    """Where D1 sits on firm ground: at 1 m/s over 0.05-0.8 rad (16 angles), and at 2 m/s over 0.5-0.8 rad (13 angles,
     as `atvsim steady --terrain firm --alpha 0.5:0.8:13 --speed 2`)."""
     import numpy as np
 
@@ -62,7 +62,7 @@ def firm_d1(out: Output, ws: Workspace) -> None:
 
     veh = atvsim.preset("paper-fig5")
     L = veh.L1
-    slow = atvsim.steady_sweep(veh, atvsim.FirmGround(), np.linspace(0.05, 0.8, 31), [1.0])
+    slow = atvsim.steady_sweep(veh, atvsim.FirmGround(), np.linspace(0.05, 0.8, 16), [1.0])  # every 0.05 rad
     tol = 1e-3  # m: "at a wheel" (the band's error is eps / |w|, below 1e-4 m here)
     at_quarter = bool(np.all(np.abs(slow.D1_m - L / 4) < tol))
     out.num("slow_at_wheel", "stays at the wheel" if at_quarter else "does not stay at one wheel")
