@@ -13,7 +13,7 @@ the page, the number and this command, when the committed files differ from what
 
 Run from the repository root::
 
-    python docs/gen/generate.py                 # every section and figure (about 3 minutes on 2 cores)
+    python docs/gen/generate.py                 # every section and figure (about 100 s of CPU)
     python docs/gen/generate.py --no-figures    # numbers, tables and outputs only
     python docs/gen/generate.py --only maneuvers,answers
     python docs/gen/generate.py --check         # write nothing; exit 1 and list what drifted
@@ -347,7 +347,7 @@ def main(argv: list[str] | None = None) -> int:
     figures = not (args.no_figures or args.check)
     outputs, failed, drift = [], [], []
     for name in names:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         try:
             out = run_section(name, figures=figures)
         except Exception as exc:  # report and go on: the other sections are still written
@@ -359,7 +359,8 @@ def main(argv: list[str] | None = None) -> int:
         d = differences(out)
         drift += d
         print(f"generate: {name}: {len(out.numbers)} numbers, {len(out.snippets)} snippets, "
-              f"{len(out.figures)} figures, {len(d)} changed ({time.perf_counter() - t0:.1f} s)", file=sys.stderr)
+              f"{len(out.figures)} figures, {len(d)} changed ({time.perf_counter() - t0:.1f} s, "
+              f"{time.process_time() - c0:.1f} s CPU in this process)", file=sys.stderr)
     if args.check:
         for line in drift:
             print(line)
