@@ -302,10 +302,16 @@ def test_a_scenario_run_from_another_folder_writes_nothing_into_it(tmp_path, mon
     assert (tmp_path / "scen" / "res" / "run.png").read_bytes()[:4] == b"\x89PNG"
     wrote = [line for line in capsys.readouterr().err.splitlines() if line.startswith("wrote ")]
     assert len(wrote) == 2 and "res/run.csv" in wrote[0] and "res/run.png" in wrote[1]  # one line per file
-    # given --out, the file's plot goes next to it (the folder the user named)
+    # given --out, only what is asked is written: the table, not the file's plot (issue 25)
+    before = sorted(p.name for p in (tmp_path / "scen").rglob("*"))
     assert main(["simulate", str(scen), "--out", str(tmp_path / "mine" / "r.csv")]) == 0
-    assert sorted(p.name for p in (tmp_path / "mine").rglob("*")) == ["r.csv", "res", "run.png"]
+    assert sorted(p.name for p in (tmp_path / "mine").rglob("*")) == ["r.csv"]
+    assert sorted(p.name for p in (tmp_path / "scen").rglob("*")) == before
     assert list(cwd.iterdir()) == []
+    # and a figure with --plot
+    assert main(["simulate", str(scen), "--out", str(tmp_path / "mine" / "r2.csv"),
+                 "--plot", str(tmp_path / "mine" / "p.png")]) == 0
+    assert sorted(p.name for p in (tmp_path / "mine").rglob("*")) == ["p.png", "r.csv", "r2.csv"]
 
 
 def test_an_output_link_out_of_the_folder_is_refused(tmp_path, monkeypatch):

@@ -11,7 +11,8 @@ The track width is not a vehicle parameter yet: it is drawn as
 
 Frames are spaced ``speedup / fps`` seconds of simulated time apart; by
 default ``speedup`` is chosen so that the whole run takes at most
-`MAX_FRAMES` frames (a 50 s run: 150 frames at 15 frames/s, 5x speed).
+`MAX_FRAMES` frames (a 50 s run: 150 frames at 15 frames/s, 5x speed); more
+than `FRAME_LIMIT` frames are refused (`frame_plan` checks the options).
 GIF is written with Pillow (matplotlib's PillowWriter); MP4 (H.264) with the
 ffmpeg binary shipped by imageio-ffmpeg (extra ``atvsim[interop]``). No
 display is needed (the Agg canvas).
@@ -31,13 +32,16 @@ from . import _validate as v
 from .errors import ConfigError
 from .io import check_writable
 
-__all__ = ["animate", "AnimationInfo", "TRACK_WIDTH_FRACTION", "MAX_FRAMES", "FRONT_COLOR", "REAR_COLOR",
-           "TRACK_COLOR", "unit_outline"]
+__all__ = ["animate", "AnimationInfo", "TRACK_WIDTH_FRACTION", "MAX_FRAMES", "FRAME_LIMIT", "FRONT_COLOR",
+           "REAR_COLOR", "TRACK_COLOR", "frame_plan", "unit_outline"]
 
 #: Drawn track width as a fraction of the gauge B (the vehicle has no track-width field yet).
 TRACK_WIDTH_FRACTION = 0.25
 #: Largest number of frames chosen by default (``speedup`` grows to fit the run).
 MAX_FRAMES = 150
+#: Most frames an animation may have: every frame is held in memory until the file is written (640 x 480
+#: pixels: 0.9 MB a frame, 0.9 GB for 1000 frames).
+FRAME_LIMIT = 1000
 #: Body colours of the front and rear unit, and of the tracks (RGB hex).
 FRONT_COLOR = "#1f77b4"
 REAR_COLOR = "#d62728"
@@ -139,6 +143,31 @@ def _write_mp4(path: Path, frames: list[np.ndarray], fps: float) -> None:
     gen.close()
 
 
+def frame_plan(duration: float, fps: float = 15.0, speedup: float | None = None, *,
+               names: tuple[str, str] = ("fps", "speedup")) -> tuple[float, float, int]:
+    """Check the frame rate and speed-up of an animation of ``duration`` s; return ``(fps, speedup, frames)``.
+
+    Called by `animate`, and before a run by whoever will animate it (``atvsim simulate --animate``), so
+    that a bad option is refused before any work. ``names`` are the names the messages give the two values.
+
+    Raises
+    ------
+    ConfigError
+        ``fps`` outside (0, 120] frames/s, ``speedup`` not > 0, or more than `FRAME_LIMIT` frames (with the
+        smallest speed-up that fits).
+    """
+    fps = v.real(names[0], fps, gt=0, le=120, unit="frames/s")
+    if speedup is None:
+        speedup = max(1.0, duration * fps / (MAX_FRAMES - 1)) if duration > 0 else 1.0
+    speedup = v.real(names[1], speedup, gt=0, unit="")
+    count = duration * fps / speedup  # a float: inf for a speed-up near zero, never an integer overflow
+    if not count + 1 <= FRAME_LIMIT:
+        raise ConfigError(f"{names[1]} = {speedup:g}: {duration:g} s at {fps:g} frames/s make {count + 1:.4g} "
+                          f"frames, at most {FRAME_LIMIT} (each is held in memory); give {names[1]} >= "
+                          f"{duration * fps / (FRAME_LIMIT - 1):.3g} or fewer frames per second")
+    return fps, speedup, int(math.floor(count + 1e-9)) + 1
+
+
 def animate(
     result: Any,
     path: str | os.PathLike[str],
@@ -195,7 +224,7 @@ def animate(
     data = result
     p = Path(path)
     suffix = p.suffix.lower()
-    fps = v.real("fps", fps, gt=0, le=120, unit="frames/s")
+    fps = v.real("fps", fps, gt=0, le=120, unit="frames/s")  # before the run's data (frame_plan below)
     _check_format(suffix)
     w_px = v.integer("size[0]", size[0], ge=16, le=4096)
     h_px = v.integer("size[1]", size[1], ge=16, le=4096)
@@ -213,10 +242,7 @@ def animate(
     t = np.asarray(data["t_s"], dtype=float)
     t0, t1 = float(t[0]), float(t[-1])
     duration = t1 - t0
-    if speedup is None:
-        speedup = max(1.0, duration * fps / (MAX_FRAMES - 1)) if duration > 0 else 1.0
-    speedup = v.real("speedup", speedup, gt=0, unit="")
-    n_frames = int(math.floor(duration * fps / speedup + 1e-9)) + 1
+    fps, speedup, n_frames = frame_plan(duration, fps, speedup)
     times = t0 + np.arange(n_frames) * speedup / fps
     col = {k: np.interp(times, t, np.asarray(data[k], dtype=float)) for k in _NEEDED[1:]}
 

@@ -20,7 +20,7 @@ import re
 import stat
 import tempfile
 import tomllib
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -32,8 +32,8 @@ except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]
 
 __all__ = ["atomic_write", "check_writable", "clean_stale_parts", "FolderLock", "MAX_INPUT_BYTES", "parquet_bytes",
-           "path_exists", "read_input", "read_text", "read_toml", "show_path", "write_bytes_atomic",
-           "write_text_atomic"]
+           "path_exists", "file_reference", "is_path", "read_input", "read_text", "read_toml", "resolve_input", "show_path",
+           "write_bytes_atomic", "write_text_atomic"]
 
 #: Largest input file (TOML, CSV) read, bytes.
 MAX_INPUT_BYTES = 64 * 2**20
@@ -53,6 +53,74 @@ def path_exists(path: str | os.PathLike[str]) -> bool:
         return os.path.exists(path)
     except (OSError, ValueError):
         return False
+
+
+# ------------------------------------------------------------------------------------------ names and paths
+
+
+def is_path(ref: str | os.PathLike[str]) -> bool:
+    """Whether a reference to an input names a file rather than a shipped preset.
+
+    The one rule of every input that can be either (vehicles, terrains, soils, steering data, manoeuvres):
+    a path-like object is a file; a string is a file when it contains a path separator or ends in
+    ``.toml`` (``./paper-fig5``, ``cars/v.toml``, ``v.toml``); any other string is a shipped name, and the
+    working folder is never looked at for it (a file or folder there called ``paper-fig5`` or ``firm``
+    changes nothing).
+    """
+    if isinstance(ref, os.PathLike):
+        return True
+    s = str(ref)
+    return "/" in s or os.sep in s or bool(os.altsep and os.altsep in s) or s.lower().endswith(".toml")
+
+
+def file_reference(ref: Any, base: str | os.PathLike[str] | None) -> Any:
+    """A reference written in a file in the folder ``base``: a relative path (`is_path`) joined to ``base``;
+    anything else (a shipped name, a table, an absolute path) as it is."""
+    if base is None or not isinstance(ref, (str, os.PathLike)) or not is_path(ref):
+        return ref
+    p = Path(ref)
+    return ref if p.is_absolute() else str(Path(base) / p)
+
+
+def resolve_input(ref: str | os.PathLike[str], *, names: Sequence[str], what: str,
+                  aliases: Mapping[str, str] | None = None,
+                  base: str | os.PathLike[str] | None = None) -> str | Path:
+    """Resolve a reference to an input: a shipped name (returned as ``str``) or a file (returned as `Path`).
+
+    Parameters
+    ----------
+    ref : str or path-like
+        What the user wrote. A file if `is_path` says so, else a shipped name.
+    names : sequence of str
+        The shipped names.
+    what : str
+        What is named, for the message (``"vehicle preset"``, ``"soil"``...).
+    aliases : mapping of str to str, optional
+        Other names of shipped items (``"loose sand"`` -> ``"dry-sand"``); matched after
+        normalising case, spaces and underscores to ``-``.
+    base : path-like, optional
+        The folder of the file the reference was written in: a relative path is relative to it
+        (a reference typed on the command line is relative to the working folder).
+
+    Raises
+    ------
+    ConfigError
+        An unknown name (with the shipped names, and the form a file needs).
+    """
+    if is_path(ref):
+        return Path(file_reference(ref, base))
+    if not isinstance(ref, str):
+        raise ConfigError(f"{what} {ref!r}: expected a name or a TOML file path")
+    if ref in names:
+        return ref
+    key = re.sub(r"[\s_-]+", "-", ref.strip().lower())
+    table = {re.sub(r"[\s_-]+", "-", k.lower()): val for k, val in (aliases or {}).items()}
+    table.update({n.lower(): n for n in names})
+    if key in table:
+        return table[key]
+    hint = f"./{ref}" if ref and len(ref) <= 100 else "./NAME"
+    raise ConfigError(f"unknown {what} {show_path(ref, 120)}; available: {', '.join(names)}, or a TOML file "
+                      f"(a file needs a path separator or the .toml suffix, e.g. {hint})")
 
 
 # ------------------------------------------------------------------------------------------ reading
@@ -385,7 +453,9 @@ class FolderLock:
 
     A second process (or a second lock in this one) that asks for it gets a
     `ConfigError` at once instead of waiting; the lock is released when the
-    holder closes it or dies.
+    holder closes it or dies. The holder removes ``.lock`` when it is done (a
+    finished folder holds only its results); a process killed while holding it
+    leaves it, unlocked, and the next holder takes it over.
 
     Parameters
     ----------
@@ -423,22 +493,26 @@ class FolderLock:
             os.close(fd)
 
     def __enter__(self) -> FolderLock:
+        import time
+
         self.folder.mkdir(parents=True, exist_ok=True)
         path = self.folder / ".lock"
-        fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0), 0o644)
-        if fcntl is not None:
-            import time
-
-            deadline = time.monotonic() + 0.5  # a `check_free` probe holds the lock for microseconds only
-            while True:
-                try:
-                    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                    break
-                except OSError:
-                    if time.monotonic() > deadline:
-                        os.close(fd)
-                        raise self._busy(self.folder, self.what) from None
-                    time.sleep(0.01)
+        deadline = time.monotonic() + 0.5  # a `check_free` probe holds the lock for microseconds only
+        while True:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0), 0o644)
+            if fcntl is None:
+                break
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                os.close(fd)
+                if time.monotonic() > deadline:
+                    raise self._busy(self.folder, self.what) from None
+                time.sleep(0.01)
+                continue
+            if _same_file(fd, path):  # not a file its last holder removed after we opened it
+                break
+            os.close(fd)
         os.ftruncate(fd, 0)
         os.write(fd, f"{os.getpid()}\n".encode())
         self.fd = fd
@@ -446,5 +520,20 @@ class FolderLock:
 
     def __exit__(self, *exc: Any) -> None:
         if self.fd is not None:
-            os.close(self.fd)  # releases the lock; the file stays (removing it would race a waiting locker)
+            # removed while still held: a locker that opened it meanwhile sees it gone (`_same_file`) and retries
+            try:
+                if _same_file(self.fd, self.folder / ".lock"):
+                    os.unlink(self.folder / ".lock")
+            except OSError:
+                pass
+            os.close(self.fd)  # releases the lock
             self.fd = None
+
+
+def _same_file(fd: int, path: Path) -> bool:
+    """Whether the open file ``fd`` is the file at ``path`` now."""
+    try:
+        a, b = os.fstat(fd), os.stat(path)
+    except OSError:
+        return False
+    return (a.st_dev, a.st_ino) == (b.st_dev, b.st_ino)

@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..errors import ConfigError
-from ..io import read_toml
+from ..io import read_toml, resolve_input
 from ..model.drivers import Cylinders, HydraulicSteer, PathFollower, SpeedHold
 from ..model.events import LiftOff
 from ..model.paths import ReferencePath, Straight
@@ -116,13 +116,12 @@ def list_maneuvers() -> list[str]:
 def load_maneuver(name: str | os.PathLike[str]) -> dict[str, Any]:
     """A manoeuvre's parameters: a shipped name (`list_maneuvers`) or a TOML file with a ``kind``."""
     s = os.fspath(name)
-    if s in MANEUVERS:
-        with resources.as_file(_files().joinpath(f"{s}.toml")) as p:
+    ref = resolve_input(name, names=list(MANEUVERS), what="maneuver")
+    if isinstance(ref, str):
+        with resources.as_file(_files().joinpath(f"{ref}.toml")) as p:
             data = read_toml(p)
-    elif s.endswith(".toml"):
-        data = read_toml(Path(s))
     else:
-        raise ConfigError(f"maneuver {s!r}: expected one of {', '.join(MANEUVERS)} or a .toml file")
+        data = read_toml(ref)
     if data.get("kind") not in MANEUVERS:
         raise ConfigError(f"maneuver {s}: kind = {data.get('kind')!r}: expected one of {', '.join(MANEUVERS)}")
     return data

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["Parser", "alpha_grid", "vehicle", "speed_value", "number", "integer", "Progress", "json_table",
+__all__ = ["Parser", "PAPER_VEHICLE", "VEHICLE_HELP", "grid", "alpha_grid", "articulation_limit", "check_articulation", "vehicle", "speed_value", "number", "integer", "Progress", "json_table",
            "write_table", "user_path", "wrote", "one_line"]
 
 #: A command-line word that is a value, not an option, when it starts with "-": a negative number or a range
@@ -70,6 +70,11 @@ class Parser(argparse.ArgumentParser):
                 message += f"; {opt}: {allowed}"
         elif message.startswith(_REQUIRED):
             names = [n.strip() for n in message[len(_REQUIRED):].split(",")]
+            commands = {a.dest: a for a in self._actions if isinstance(a, argparse._SubParsersAction)}
+            if any(n in commands for n in names):  # a sub-command's internal name is never shown
+                choices = [c for n in names if n in commands for c in commands[n].choices]
+                self.exit(2, f"{self.prog}: error: a command is required: one of {', '.join(choices)} "
+                          f"(see {self.prog} --help)\n")
             message = _REQUIRED + ", ".join(names) + "".join(
                 f"; {n}: {self._help_of(n)}" for n in names if self._help_of(n))
         elif message.startswith("unrecognized arguments"):
@@ -137,20 +142,86 @@ def integer(*, low: int | None = None, high: int | None = None) -> Callable[[str
     return parse
 
 
-def alpha_grid(text: str) -> np.ndarray:
+#: The vehicle of the paper commands (kinematics, path, steady, stability, drawbar, paper audit, reproduce): the
+#: seed paper's vehicle, so that their outputs reproduce the paper; ``atvsim maneuver`` defaults to a full-size
+#: vehicle with steering hydraulics (bv206-class).
+PAPER_VEHICLE = "paper-fig5"
+#: The help of their --vehicle option (the same words in each).
+VEHICLE_HELP = ("preset name or TOML file (default paper-fig5: the seed paper's 150 kg laboratory vehicle, as in "
+                "its figures; atvsim maneuver defaults to the full-size bv206-class)")
+
+
+def grid(text: str, option: str, unit: str, *, max_count: int = 1_000_000) -> np.ndarray:
+    """Values typed as a range ``START:STOP:N`` (N evenly spaced, both ends included), one value ``V``, or a
+    list ``V1,V2,...``: every option that takes a range takes the other two forms too."""
+    in_unit = f" in {unit}" if unit else ""
+    form = f"expected START:STOP:N (N values from START to STOP), one value or V1,V2,...{in_unit}"
     parts = text.split(":")
     try:
-        if len(parts) == 1:
-            return np.array([float(parts[0])])
         if len(parts) == 3:
-            start, stop, n = float(parts[0]), float(parts[1]), parts[2]
-            count = int(n)
-            if count < 1 or count > 1_000_000:
-                raise ConfigError(f"--alpha {text!r}: N = {count} must be from 1 to 1000000")
-            return np.linspace(start, stop, count)
+            start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+            if count < 1 or count > max_count:
+                raise ConfigError(f"{option} {text!r}: N = {count} must be from 1 to {max_count}")
+            values = np.linspace(start, stop, count)
+        elif len(parts) == 1:
+            values = np.array([float(x) for x in text.split(",")])
+        else:
+            raise ValueError
     except ValueError:
-        pass
-    raise ConfigError(f"--alpha {text!r}: expected START:STOP:N (rad, rad, count) or one angle in rad")
+        raise ConfigError(f"{option} {text!r}: {form}") from None
+    if not np.all(np.isfinite(values)):
+        raise ConfigError(f"{option} {text!r}: every value must be a finite number{in_unit}")
+    return values
+
+
+def alpha_grid(text: str) -> np.ndarray:
+    """Articulation angles from ``--alpha``: START:STOP:N, one angle or A1,A2,... (rad)."""
+    return grid(text, "--alpha", "rad")
+
+
+#: Largest articulation angle of the shipped vehicles' steering data, rad: beyond it a vehicle whose own
+#: limit is unknown gets a warning.
+WARN_ALPHA = 0.8
+
+
+def articulation_limit(veh: Any) -> tuple[float, str] | None:
+    """The articulation limit of a vehicle with shipped steering data, rad, and the file that gives it.
+
+    The limit is the steering's ``articulation_limit`` (``presets/steering/NAME.toml``, named by the vehicle's
+    row in ``presets/maneuvers/vehicles.toml``); None for a vehicle without one.
+    """
+    from importlib import resources
+
+    from ..io import read_toml
+    from ..model.drivers import Cylinders
+
+    with resources.as_file(resources.files("atvsim.presets").joinpath("maneuvers", "vehicles.toml")) as p:
+        row = read_toml(p).get(getattr(veh, "name", "") or "")
+    if not isinstance(row, dict) or not isinstance(row.get("steering"), str):
+        return None
+    return float(Cylinders.preset(row["steering"]).articulation_limit), f"presets/steering/{row['steering']}.toml"
+
+
+def check_articulation(veh: Any, alphas: Any, option: str = "--alpha") -> None:
+    """Refuse articulation angles beyond the vehicle's limit (`articulation_limit`); for a vehicle without
+    one, warn (one line on stderr) beyond `WARN_ALPHA`."""
+    import sys
+
+    a = np.asarray(alphas, dtype=float).ravel()
+    known = articulation_limit(veh)
+    lim = known[0] if known else WARN_ALPHA
+    out = np.flatnonzero(np.abs(a) > lim * (1 + 1e-12))
+    if not out.size:
+        return
+    x = float(a[out[0]])
+    name = getattr(veh, "name", "") or "(unnamed)"
+    if known:
+        raise ConfigError(f"{option}: alpha = {x!r} rad ({math.degrees(x):.0f} deg) is beyond the articulation "
+                          f"limit of {name}, {lim:g} rad ({math.degrees(lim):.0f} deg; {known[1]}); allowed: "
+                          f"-{lim:g} to {lim:g} rad")
+    print(one_line(f"warning: {option}: alpha = {x!r} rad ({math.degrees(x):.0f} deg): no articulation limit is "
+                   f"known for vehicle {name} (no steering data shipped for it) and the shipped vehicles stop at "
+                   f"{WARN_ALPHA:g} rad; check that its units clear each other"), file=sys.stderr)
 
 
 def vehicle(name: str) -> Any:

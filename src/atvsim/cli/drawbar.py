@@ -6,6 +6,8 @@ import argparse
 import sys
 from typing import Any
 
+from ._common import PAPER_VEHICLE, VEHICLE_HELP, grid, vehicle, write_table
+
 
 def register(sub: Any) -> None:
     """Add the command's parser to ``sub``."""
@@ -15,9 +17,11 @@ def register(sub: Any) -> None:
                         "compaction). Prints the columns slip, thrust_N, compaction_resistance_N, drawbar_pull_N, "
                         "sinkage_front_m, sinkage_rear_m, tractive_efficiency. The track widths are the "
                         "vehicle's (track_width of each unit).")
-    db.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
-    db.add_argument("--soil", required=True, help="a shipped soil (see atvsim soils) or a soil TOML file")
-    db.add_argument("--slip", required=True, metavar="START:STOP:N", help="slips 1 - v / vt, from -1 to 1")
+    db.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
+    db.add_argument("--soil", required=True, help="a shipped soil or one of its other names (see atvsim soils: "
+                    "'loose sand', 'heavy clay', ...) or a soil TOML file")
+    db.add_argument("--slip", required=True, metavar="SLIPS", help="slips 1 - v / vt, from -1 to 1: START:STOP:N, "
+                    "one slip S or S1,S2,...")
     db.add_argument("--pressure", choices=("uniform", "linear", "road-wheels"), default="uniform",
                     help="normal-load model (default uniform)")
     db.add_argument("--format", choices=("csv", "json"), default="csv")
@@ -25,9 +29,9 @@ def register(sub: Any) -> None:
 
 
 def cmd_drawbar(args: argparse.Namespace) -> int:
-    from ..analysis.drawbar import drawbar_curve, parse_slips
-    from ._common import vehicle, write_table
+    from ..analysis.drawbar import drawbar_curve
 
-    table = drawbar_curve(vehicle(args.vehicle), args.soil, parse_slips(args.slip), pressure=args.pressure)
+    slips = grid(args.slip, "--slip", "", max_count=100_000)
+    table = drawbar_curve(vehicle(args.vehicle), args.soil, slips, pressure=args.pressure)
     write_table(sys.stdout, table, args.format, command="drawbar")
     return 0

@@ -8,7 +8,7 @@ import sys
 from typing import Any
 
 from ..errors import ConfigError
-from ._common import Parser, integer, vehicle, write_table
+from ._common import PAPER_VEHICLE, VEHICLE_HELP, Parser, integer, vehicle, write_table
 
 
 def register(sub: Any) -> None:
@@ -19,7 +19,7 @@ def register(sub: Any) -> None:
                          description="Evaluates the appendix's closed form exactly as printed and the matrices "
                          "assembled from (26)-(33) at random states, and prints per coefficient whether they "
                          "agree, by how much they differ, and the likely reason.")
-    au.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
+    au.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
     au.add_argument("--terrain", default="paper-soft", help="a soft terrain (default paper-soft)")
     au.add_argument("--samples", type=integer(low=1, high=100_000), default=200,
                     help="random states, 1 to 100000 (default 200)")

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import number, vehicle
+from ._common import PAPER_VEHICLE, VEHICLE_HELP, number, vehicle
 
 
 def register(sub: Any) -> None:
@@ -15,7 +15,7 @@ def register(sub: Any) -> None:
                         description="Integrate the no-slip path. Profiles: constant:LEVEL (or a number), "
                         "ramp:START:STOP:DURATION[:T0], step:TIME:BEFORE:AFTER, "
                         "sine:AMPLITUDE:PERIOD[:OFFSET[:PHASE]], table:FILE.csv.")
-    pa.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
+    pa.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
     pa.add_argument("--steer", required=True, help="articulation angle profile, rad")
     pa.add_argument("--speed", default="1.0", help="front CG speed profile, m/s (default 1)")
     pa.add_argument("--t-end", type=number(), required=True, help="end time, s (> 0)")

@@ -7,7 +7,7 @@ import sys
 from typing import Any
 
 from ..paper.figures import FIGURES
-from ._common import vehicle
+from ._common import VEHICLE_HELP, vehicle
 
 
 def register(sub: Any) -> None:
@@ -19,7 +19,7 @@ def register(sub: Any) -> None:
                        "with its own REPORT.md; 'all' writes every figure and the soil study into OUT/soils.")
     r.add_argument("figure", nargs="?", default="all", choices=(*FIGURES, "soils", "all"))
     r.add_argument("--out", required=True, help="output folder")
-    r.add_argument("--vehicle", help="preset name or TOML file (default paper-fig5)")
+    r.add_argument("--vehicle", help=VEHICLE_HELP)
     r.add_argument("--force", action="store_true", help="overwrite existing outputs")
     r.set_defaults(func=cmd_reproduce)
 

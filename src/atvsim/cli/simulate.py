@@ -19,8 +19,8 @@ def register(sub: Any) -> None:
                         "Writes every time series as CSV or Parquet; events such as lift-off are reported.")
     sm.add_argument("scenario", help="scenario TOML file")
     sm.add_argument("--out", help="CSV or Parquet file (default: [output] csv of the scenario, in its folder)")
-    sm.add_argument("--plot", help="PNG file with path, speeds, alpha/M and load margin (default: [output] plot, "
-                    "next to --out if given, else in the scenario's folder)")
+    sm.add_argument("--plot", help="PNG file with path, speeds, alpha/M and load margin (default: [output] plot, in the "
+                    "scenario's folder, unless --out is given: then only what is asked is written)")
     sm.add_argument("--method", choices=tuple(METHODS),
                     help="override the scenario's method (compiled: "
                     + ", ".join(m for m, i in METHODS.items() if i.backend == "compiled")
@@ -28,9 +28,11 @@ def register(sub: Any) -> None:
     sm.add_argument("--formulation", choices=FORMULATIONS,
                     help="override the scenario's formulation (paper: (26)-(33) as printed; see docs/theory.md)")
     sm.add_argument("--animate", metavar="FILE", help="GIF or MP4 animation of the run (MP4 through imageio-ffmpeg)")
-    sm.add_argument("--fps", type=float, default=15.0, help="frames per second of the animation (default 15)")
+    sm.add_argument("--fps", type=float, help="frames per second of the animation, > 0 and <= 120 "
+                    "(default 15)")
     sm.add_argument("--speedup", type=float,
-                    help="simulated seconds per second of animation (default: 1, or more to fit 150 frames)")
+                    help="simulated seconds per second of animation, > 0 (default: 1, or more to fit 150 frames; "
+                    "at most 1000 frames)")
     sm.add_argument("--force", action="store_true", help="overwrite existing outputs")
     sm.set_defaults(func=cmd_simulate)
 
@@ -54,9 +56,15 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if plot is not None:
         check_writable(plot, force=args.force)
     if args.animate:
+        from ..animate import frame_plan
+
         if str(args.animate).lower().rsplit(".", 1)[-1] not in ("gif", "mp4"):
             raise ConfigError(f"--animate {str(args.animate)!r}: unknown format; use .gif or .mp4")
+        args.fps = 15.0 if args.fps is None else args.fps
+        frame_plan(sc.t_end, args.fps, args.speedup, names=("--fps", "--speedup"))  # before the run
         check_writable(args.animate, force=args.force)
+    elif args.speedup is not None or args.fps is not None:
+        raise ConfigError("--fps/--speedup: only with --animate FILE")
     overrides = {}
     if args.method:
         overrides["method"] = args.method

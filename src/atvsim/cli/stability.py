@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..sim.assembly import FORMULATIONS
-from ._common import vehicle, write_table
+from ._common import PAPER_VEHICLE, VEHICLE_HELP, vehicle, write_table
 
 
 def register(sub: Any) -> None:
@@ -23,7 +23,7 @@ def register(sub: Any) -> None:
                         "open-loop vehicle: track forces and steer moment held (--drive thrust --steer moment); "
                         "--steer servo closes a PD loop on the articulation, --drive speed-hold a PI loop on the "
                         "speed. See docs/interop.md.")
-    st.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
+    st.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
     st.add_argument("--terrain", default="firm", help="firm, soft, paper-soft or a terrain TOML file (default firm)")
     st.add_argument("--speed", required=True, help="front forward speeds, m/s: START:STOP:N, V or V1,V2,...")
     st.add_argument("--alpha", default="0", help="articulation angle(s) of steady turns, rad: A or A1,A2 "

@@ -8,7 +8,8 @@ from typing import Any
 
 from ..errors import ConfigError
 from ..sim.assembly import FORMULATIONS
-from ._common import alpha_grid, speed_value, vehicle, write_table
+from ._common import (PAPER_VEHICLE, VEHICLE_HELP, alpha_grid, check_articulation, grid, one_line, vehicle,
+                      write_table)
 
 
 #: Why a number of the table can be infinite (JSON writes it as null and names the reason).
@@ -26,12 +27,14 @@ def register(sub: Any) -> None:
                         "With --soil the tracks are driven through their belts by --track-speed-rule and the "
                         "table adds the belt speeds, slips, sprocket torques and powers and the sinkages "
                         "(power = sprocket power; reason traction limit where the soil cannot carry the turn).")
-    st.add_argument("--vehicle", default="paper-fig5", help="preset name or TOML file (default paper-fig5)")
+    st.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
     st.add_argument("--terrain", default="firm", help="firm, soft, paper-soft or a terrain TOML file (default firm)")
-    st.add_argument("--alpha", required=True, help="START:STOP:N in rad (e.g. -0.8:0.8:17), or one angle")
-    st.add_argument("--speed", default="1.0", help="front forward speed(s), m/s: V or V1,V2,... (default 1)")
+    st.add_argument("--alpha", required=True, help="START:STOP:N in rad (e.g. -0.8:0.8:17), one angle or A1,A2,...; "
+                    "within the vehicle's articulation limit (paper-fig5: 0.8 rad)")
+    st.add_argument("--speed", default="1.0", help="front forward speed(s), m/s: V, V1,V2,... or START:STOP:N (default 1)")
     st.add_argument("--rule", default="equal", help="thrust rule: equal, or front_share=F[,differential=D]")
-    st.add_argument("--soil", help="a shipped soil (see atvsim soils) or a soil TOML file: the tracks are then "
+    st.add_argument("--soil", help="a shipped soil or one of its other names (see atvsim soils) or a soil TOML "
+                    "file: the tracks are then "
                     "driven through their belts (replaces --terrain and --rule)")
     st.add_argument("--track-speed-rule", default="equal",
                     help="with --soil: equal (belt speeds), kinematic (the no-slip ratio), equal-torque, or "
@@ -43,6 +46,9 @@ def register(sub: Any) -> None:
     st.add_argument("--format", choices=("csv", "json"), default="csv", help="csv (default) or json (docs: the JSON layout)")
     st.add_argument("--plot", help="PNG file: radii with slip vs kinematic, and steer moment")
     st.add_argument("--force", action="store_true", help="overwrite an existing plot")
+    st.add_argument("--verbose", action="store_true", help="print each row's note on stderr (turns without a "
+                    "steady state, other solutions found); by default one summary line (the table's reason and "
+                    "note columns hold them)")
     st.set_defaults(func=cmd_steady)
 
 
@@ -53,10 +59,12 @@ def cmd_steady(args: argparse.Namespace) -> int:
     from ..model.terrain import load_terrain
 
     veh = vehicle(args.vehicle)
-    speeds = [speed_value(s) for s in args.speed.split(",")]
+    speeds = [float(s) for s in grid(args.speed, "--speed", "m/s", max_count=10_000)]
     for s in speeds:
         if s <= 0:
             raise ConfigError(f"--speed {args.speed!r}: steady turning needs speeds > 0 m/s")
+    alphas = alpha_grid(args.alpha)
+    check_articulation(veh, alphas)
     rule: Any
     if args.soil:
         from ..analysis.soilsteady import parse_belt_rule
@@ -73,13 +81,9 @@ def cmd_steady(args: argparse.Namespace) -> int:
         rule = parse_rule(args.rule)
     if args.plot:
         check_writable(args.plot, force=args.force)
-    table = steady_sweep(veh, terrain, alpha_grid(args.alpha), speeds, rule=rule, formulation=args.formulation)
+    table = steady_sweep(veh, terrain, alphas, speeds, rule=rule, formulation=args.formulation)
     write_table(sys.stdout, table, args.format, command="steady", reasons=REASONS)
-    bad = table[~table.converged]
-    for _, r in bad.iterrows():
-        print(f"no steady state at alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s: {r.reason}", file=sys.stderr)
-    for _, r in table[table.n_solutions > 1].iterrows():
-        print(f"alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s: {r.note}", file=sys.stderr)
+    _notes(table, args.verbose)
     if args.plot:
         from ..plot import new_figure, plot_steady, save_png
 
@@ -90,3 +94,21 @@ def cmd_steady(args: argparse.Namespace) -> int:
         save_png(fig, args.plot, dpi=200, force=args.force)
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0
+
+
+def _notes(table: Any, verbose: bool) -> None:
+    """The rows without a steady state and with other solutions: each one with ``verbose``, else one line."""
+    bad = table[~table.converged]
+    multi = table[table.n_solutions > 1]
+    if verbose:
+        for _, r in bad.iterrows():
+            print(one_line(f"no steady state at alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s: {r.reason}"),
+                  file=sys.stderr)
+        for _, r in multi.iterrows():
+            print(one_line(f"alpha = {r.alpha_rad:g} rad, v = {r.speed_m_s:g} m/s: {r.note}"), file=sys.stderr)
+        return
+    if len(bad) or len(multi):
+        reasons = ", ".join(f"{n} {why}" for why, n in bad.reason.value_counts().items())
+        print(f"steady: {len(table)} rows; {len(bad)} without a steady state" + (f" ({reasons})" if reasons else "")
+              + f"; {len(multi)} with more than one steady state (the one continued from the no-slip turn is "
+              "returned); the reason and note columns say which (--verbose prints them)", file=sys.stderr)

@@ -29,11 +29,15 @@ def register(sub: Any) -> None:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from ..sim.sweep import load_sweep_spec, run_sweep
+    from ..sim.sweep import check_scheduler, load_sweep_spec, run_sweep
 
-    spec = load_sweep_spec(args.sweep)
+    try:  # before the sweep file is read or the folder touched
+        check_scheduler(args.scheduler)
+    except ConfigError as exc:
+        raise ConfigError(str(exc).replace("scheduler = ", "--scheduler ", 1)) from None
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers {args.workers}: expected an integer >= 1")
+    spec = load_sweep_spec(args.sweep)
     try:
         report = run_sweep(spec, args.out, scheduler=args.scheduler, workers=args.workers, force=args.force,
                            progress=not args.no_progress, dashboard=args.dashboard)

@@ -825,20 +825,16 @@ class Cylinders:
     def preset(cls, name: str) -> Cylinders:
         """The steering data shipped for a vehicle preset (``presets/steering/NAME.toml``), or a TOML file."""
         from importlib import resources
-        from pathlib import Path
 
-        from ..io import read_toml
+        from ..io import read_toml, resolve_input
 
         names = sorted(f.name[:-5] for f in resources.files("atvsim.presets").joinpath("steering").iterdir()
                        if f.name.endswith(".toml"))
-        if isinstance(name, str) and name in names:
-            ref = resources.files("atvsim.presets").joinpath(f"steering/{name}.toml")
-            with resources.as_file(ref) as p:
-                return cls.from_dict(read_toml(p), where=f"steering preset {name}")
-        if isinstance(name, str) and name.endswith(".toml"):
-            return cls.from_dict(read_toml(Path(name)), where=name)
-        raise ConfigError(f"steering cylinders {name!r}: expected a steering preset ({', '.join(names)}) or a "
-                          "TOML file")
+        ref = resolve_input(name, names=names, what="steering cylinders")
+        if isinstance(ref, str):
+            with resources.as_file(resources.files("atvsim.presets").joinpath(f"steering/{ref}.toml")) as p:
+                return cls.from_dict(read_toml(p), where=f"steering preset {ref}")
+        return cls.from_dict(read_toml(ref), where=str(ref))
 
     def pack(self, pk: ControlPacker, compressible: bool, gain: float, lock_damping: float | None) -> None:
         """Write the hardware into the steering block of the control array (`atvsim.core.artsteer`)."""

@@ -27,9 +27,9 @@ from typing import Any, NamedTuple
 
 from .. import _validate as v
 from ..errors import ConfigError
-from ..io import path_exists, read_toml, write_text_atomic
+from ..io import read_toml, resolve_input, write_text_atomic
 
-__all__ = ["Soil", "SoilSI", "list_soils", "load_soil", "soil_from_dict"]
+__all__ = ["ALIASES", "Soil", "SoilSI", "list_soils", "load_soil", "soil_aliases", "soil_from_dict"]
 
 #: The soil parameters, in file order, with their units.
 PARAMETERS: dict[str, str] = {
@@ -248,6 +248,22 @@ def soil_from_dict(data: Any, *, where: str = "soil") -> Soil:
         raise ConfigError(f"{where}: {exc}") from None
 
 
+#: Other names of the shipped soils, each with the shipped soil it stands for. A name is matched after
+#: normalising case, spaces and ``_`` to ``-``, so the names of Wong's Table 2.3 work as written ("dry sand",
+#: "sandy loam", "clayey soil", "heavy clay"). "loose sand" is the LLL dry sand (k_phi 1528 kN/m^(n+2), the
+#: loosest sand of the table; Project Chrono's SCM test calls the same values loose sand); "snow" is the
+#: U.S. snow, the first of the table's two snows.
+ALIASES: dict[str, str] = {
+    "loose sand": "dry-sand", "lll sand": "dry-sand", "lete": "lete-sand",
+    "snow": "snow-us", "us snow": "snow-us", "swedish snow": "snow-sweden",
+}
+
+
+def soil_aliases(name: str) -> list[str]:
+    """The other names (`ALIASES`) that stand for the shipped soil ``name``."""
+    return [alias for alias, target in ALIASES.items() if target == name]
+
+
 def list_soils() -> list[str]:
     """Names of the shipped soils."""
     files = resources.files("atvsim.presets").joinpath("soils").iterdir()
@@ -262,14 +278,11 @@ def load_soil(name_or_path: str | os.PathLike[str] | Soil) -> Soil:
     """
     if isinstance(name_or_path, Soil):
         return name_or_path
-    s = os.fspath(name_or_path)
-    p = Path(s)
-    if not (s.endswith(".toml") or path_exists(p) or os.sep in s):
-        if s not in list_soils():
-            raise ConfigError(f"unknown soil {v.show(s)}; available: {', '.join(list_soils())}, or a TOML file")
-        ref = resources.files("atvsim.presets").joinpath("soils", f"{s}.toml")
+    p = resolve_input(name_or_path, names=list_soils(), what="soil", aliases=ALIASES)
+    if isinstance(p, str):
+        ref = resources.files("atvsim.presets").joinpath("soils", f"{p}.toml")
         with resources.as_file(ref) as f:
-            return soil_from_dict(read_toml(f), where=f"soil {s}")
+            return soil_from_dict(read_toml(f), where=f"soil {p}")
     data = read_toml(p)
     if "soil" in data and len(data) == 1:
         data = data["soil"]

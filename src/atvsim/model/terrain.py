@@ -36,7 +36,7 @@ from ..core import ground as cg
 from ..core import params as P
 from ..core import terra as ct
 from ..errors import ConfigError
-from ..io import path_exists, read_toml, write_text_atomic
+from ..io import read_toml, resolve_input, write_text_atomic
 from .soil import Soil, load_soil, soil_from_dict
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -426,16 +426,11 @@ def list_terrain_presets() -> list[str]:
 
 def load_terrain(path_or_name: str | os.PathLike[str]) -> Terrain:
     """Load a terrain from a TOML file or a shipped preset (``firm``, ``soft``, ``paper-soft``)."""
-    s = os.fspath(path_or_name)
-    p = Path(s)
-    if not (s.endswith(".toml") or path_exists(p) or os.sep in s):
-        if s not in list_terrain_presets():
-            raise ConfigError(
-                f"unknown terrain preset {v.show(s)}; available: {', '.join(list_terrain_presets())}, or a TOML file"
-            )
-        ref = resources.files("atvsim.presets").joinpath("terrain", f"{s}.toml")
+    p = resolve_input(path_or_name, names=list_terrain_presets(), what="terrain preset")
+    if isinstance(p, str):
+        ref = resources.files("atvsim.presets").joinpath("terrain", f"{p}.toml")
         with resources.as_file(ref) as f:
-            return terrain_from_dict(read_toml(f), where=f"terrain preset {s}")
+            return terrain_from_dict(read_toml(f), where=f"terrain preset {p}")
     data = read_toml(p)
     if "terrain" in data and len(data) == 1:
         data = data["terrain"]

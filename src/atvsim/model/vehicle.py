@@ -24,7 +24,7 @@ import numpy as np
 from .. import _validate as v
 from ..core import params as P
 from ..errors import ConfigError
-from ..io import path_exists, read_toml, write_text_atomic
+from ..io import read_toml, resolve_input, write_text_atomic
 
 __all__ = [
     "Unit",
@@ -449,9 +449,8 @@ def list_presets() -> list[str]:
 def preset(name: str) -> Vehicle:
     """Load a shipped vehicle preset by name (see `list_presets`)."""
     if not isinstance(name, str) or name not in list_presets():
-        raise ConfigError(
-            f"unknown vehicle preset {v.show(name)}; available: {', '.join(list_presets())}"
-        )
+        resolve_input(name if isinstance(name, str) else repr(name), names=list_presets(), what="vehicle preset")
+        raise ConfigError(f"unknown vehicle preset {v.show(name)}; available: {', '.join(list_presets())}")
     ref = resources.files("atvsim.presets").joinpath(f"{name}.toml")
     with resources.as_file(ref) as p:
         return load_vehicle(p)
@@ -476,10 +475,10 @@ def load_vehicle(path_or_name: str | os.PathLike[str]) -> Vehicle:
         For a missing or malformed file, an unknown key (named), a value out of
         range (named, with the allowed range) or an unknown preset.
     """
-    s = os.fspath(path_or_name)
-    p = Path(s)
-    if not (s.endswith(".toml") or path_exists(p) or os.sep in s):
-        return preset(s)
+    ref = resolve_input(path_or_name, names=list_presets(), what="vehicle preset")
+    if isinstance(ref, str):
+        return preset(ref)
+    p = ref
     data = read_toml(p)
     if "vehicle" in data and isinstance(data["vehicle"], dict) and len(data) == 1:
         data = data["vehicle"]

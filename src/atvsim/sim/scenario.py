@@ -35,13 +35,16 @@ Layout (every key is checked; unknown keys are rejected with their name)::
     plot = "run.png"                # .png
 
 A vehicle or terrain table may name a ``preset`` and override some fields
-(``[vehicle] preset = "paper-fig5"``, ``L2H = 0.7``). Relative input paths
-(vehicle or terrain files, profile CSV files) are relative to the scenario
-file. Output paths are relative to the scenario file's folder and stay
+(``[vehicle] preset = "paper-fig5"``, ``L2H = 0.7``). A reference to a vehicle,
+terrain, soil or steering (``vehicle``, ``terrain``, ``preset``, ``soil``,
+``cylinders``) is a file when it contains a path separator or ends in ``.toml``
+(`atvsim.io.is_path`), else a shipped name; relative input paths (those files,
+profile CSV files) are relative to the scenario file's folder, never to the
+working folder. Output paths are relative to the scenario file's folder and stay
 inside it: an absolute path, ``..``, a leading ``~`` (not expanded in files)
 or a link that leads out of the folder is refused, and so is a wrong
 extension. `Scenario.output_paths` places them; given an explicit output
-file, the file's other outputs go next to it instead.
+file, only what is asked is written (the file's plot needs an explicit plot too).
 """
 
 from __future__ import annotations
@@ -55,7 +58,7 @@ from typing import Any
 from .. import _validate as v
 from ..core import state as S
 from ..errors import ConfigError, FileKindError, SimulationError
-from ..io import read_toml
+from ..io import file_reference, read_toml
 from ..model.drivers import Drive, Steer, drive_from_dict, steer_from_dict
 from ..model.events import ArticulationLimit, Event, LiftOff, Stall
 from ..model.slope import Slope
@@ -129,8 +132,9 @@ class Scenario:
         ----------
         out, plot : path-like, optional
             Explicit destinations (they win). Without ``out`` the file's
-            ``csv`` is placed in `folder`; the file's ``plot`` goes next to
-            ``out`` if given, else into `folder`.
+            ``csv`` and ``plot`` are placed in `folder`. Given ``out``, only
+            what is asked is written: the table, and a figure only if
+            ``plot`` is given too (the file's ``plot`` is then not written).
 
         Raises
         ------
@@ -140,10 +144,10 @@ class Scenario:
         table = Path(out) if out is not None else (self._inside(self.folder, self.csv, "csv") if self.csv else None)
         if plot is not None:
             figure: Path | None = Path(plot)
-        elif self.plot is None:
+        elif self.plot is None or out is not None:
             figure = None
         else:
-            figure = self._inside(Path(out).parent if out is not None else self.folder, self.plot, "plot")
+            figure = self._inside(self.folder, self.plot, "plot")
         return table, figure
 
     def _inside(self, base: Path, rel: Path, key: str) -> Path:
@@ -171,18 +175,30 @@ class Scenario:
             raise SimulationError(f"scenario {self.name or '(unnamed)'}: {exc}") from None
 
 
+#: Keys whose text names a shipped preset or an input file (`atvsim.io.is_path`): a file is relative to the
+#: scenario's folder. A ``file`` key (a profile or path CSV) always names a file.
+REFERENCE_KEYS = {"vehicle", "terrain", "preset", "cylinders", "soil"}
+
+
 def _resolve_files(obj: Any, base: Path) -> Any:
-    """Make every ``file`` entry (profile CSVs) absolute relative to ``base``."""
+    """Make every input file named in ``obj`` (``file`` entries, and the `REFERENCE_KEYS` that are paths)
+    relative to ``base``, the scenario's folder; shipped names stay as they are."""
     if isinstance(obj, dict):
-        return {k: (str(base / val) if k == "file" and isinstance(val, str) and not os.path.isabs(val)
-                    else _resolve_files(val, base)) for k, val in obj.items()}
+        out: dict[str, Any] = {}
+        for k, val in obj.items():
+            if k == "file" and isinstance(val, str) and val and not os.path.isabs(val):
+                out[k] = str(base / val)
+            elif k in REFERENCE_KEYS and isinstance(val, str):
+                out[k] = file_reference(val, base)
+            else:
+                out[k] = _resolve_files(val, base)
+        return out
     return obj
 
 
 def _vehicle(data: Any, base: Path, where: str) -> Vehicle:
     if isinstance(data, str):
-        path = base / data
-        return load_vehicle(path if (data.endswith(".toml") or os.sep in data) else data)
+        return load_vehicle(data)
     if isinstance(data, dict) and "preset" in data:
         veh = load_vehicle(v.text(f"{where}.preset", data["preset"]))
         try:
@@ -193,12 +209,8 @@ def _vehicle(data: Any, base: Path, where: str) -> Vehicle:
 
 
 def _terrain(data: Any, base: Path, where: str) -> Terrain:
-    if isinstance(data, dict) and isinstance(data.get("soil"), str):  # a soil file relative to the scenario
-        sl = data["soil"]
-        if (sl.endswith(".toml") or os.sep in sl) and not os.path.isabs(sl):
-            data = {**data, "soil": str(base / sl)}
     if isinstance(data, str):
-        return load_terrain(base / data if (data.endswith(".toml") or os.sep in data) else data)
+        return load_terrain(data)
     if isinstance(data, dict) and "preset" in data:
         ter = load_terrain(v.text(f"{where}.preset", data["preset"]))
         rest = {k: val for k, val in data.items() if k != "preset"}

@@ -334,11 +334,33 @@ class SweepReport:
     def describe(self) -> str:
         done = len(self.computed)
         runs_done = sum(self.status_counts.values())
-        speed = f", {runs_done / self.seconds:.0f} runs/s" if self.seconds > 0 and runs_done else ""
+        speed = f", {_rate(runs_done, self.seconds)}" if self.seconds > 0 and runs_done else ""
         counts = ", ".join(f"{k} {n}" for k, n in sorted(self.status_counts.items())) or "none"
         return (f"sweep {self.out}: {self.runs} runs in {self.chunks} chunks; computed {done} chunks "
                 f"({runs_done} runs: {counts}) in {self.seconds:.1f} s{speed}; {len(self.skipped)} chunks "
                 "already done")
+
+
+def _rate(runs: int, seconds: float) -> str:
+    """The speed of a sweep in words that show it: runs per second, or seconds per run below one a second."""
+    per_s = runs / seconds
+    return f"{per_s:.3g} runs/s" if per_s >= 1 else f"{seconds / runs:.3g} s per run"
+
+
+#: Schedulers named by a word; any other scheduler is an address ``PROTOCOL://HOST:PORT`` or ``HOST:PORT``.
+SCHEDULERS = ("local", "synchronous")
+_ADDRESS = re.compile(r"^(?:(?:tcp|tls|ucx|inproc|ws|wss)://)?[A-Za-z0-9_.\-\[\]:]+:\d{1,5}$")
+
+
+def check_scheduler(scheduler: str | None) -> str | None:
+    """Refuse a scheduler that is neither ``local``, ``synchronous`` nor a Dask address (before any work)."""
+    if scheduler is None or scheduler in SCHEDULERS:
+        return scheduler
+    if not isinstance(scheduler, str) or not _ADDRESS.match(scheduler):
+        shown = repr(scheduler) if len(repr(scheduler)) <= 80 else repr(scheduler)[:60] + "...'"
+        raise ConfigError(f"scheduler = {shown}: expected 'local', 'synchronous' or a Dask scheduler address "
+                          "such as tcp://host:8786")
+    return scheduler
 
 
 #: The manifest's format tag; a folder whose manifest lacks it is not a sweep's.
@@ -566,13 +588,36 @@ def run_sweep(
     -------
     SweepReport
     """
+    if client is None:
+        check_scheduler(scheduler)  # a bad scheduler is refused before anything is read, created or started
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ConfigError(f"workers = {workers!r}: expected an integer >= 1")
     if not isinstance(spec, SweepSpec):
         spec = load_sweep_spec(spec)
     outp = Path(out)
     _check_folder(spec, outp, force)  # refuse a foreign folder before creating anything in it
-    with FolderLock(outp, what="sweep folder"):
-        return _run_locked(spec, outp, scheduler=scheduler, client=client, workers=workers, force=force,
-                           progress=progress, dashboard=dashboard, on_chunk=on_chunk)
+    own_client = None
+    if client is None and scheduler not in (None, *SCHEDULERS):  # connect before the folder is touched
+        own_client = client = _connect(str(scheduler))
+    try:
+        with FolderLock(outp, what="sweep folder"):
+            return _run_locked(spec, outp, scheduler=scheduler, client=client, workers=workers, force=force,
+                               progress=progress, dashboard=dashboard, on_chunk=on_chunk)
+    finally:
+        if own_client is not None:
+            _close_quietly(own_client, None)
+
+
+def _connect(scheduler: str) -> Any:
+    try:
+        from dask.distributed import Client
+    except ImportError:  # pragma: no cover - depends on the installation
+        raise ConfigError("Dask is not installed (it is a dependency of atvsim: reinstall atvsim), "
+                          "or run with scheduler='synchronous'") from None
+    try:
+        return Client(scheduler, timeout=30)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ConfigError(f"scheduler = {scheduler!r}: cannot connect ({exc})") from None
 
 
 def _run_locked(spec: SweepSpec, outp: Path, *, scheduler: str | None, client: Any, workers: int | None,
@@ -589,20 +634,9 @@ def _run_locked(spec: SweepSpec, outp: Path, *, scheduler: str | None, client: A
     bar = None
     try:
         if todo and client is None and scheduler != "synchronous":
-            try:
-                from dask.distributed import Client
-            except ImportError:  # pragma: no cover - depends on the installation
-                raise ConfigError("Dask is not installed (it is a dependency of atvsim: reinstall atvsim), "
-                                  "or run with scheduler='synchronous'") from None
-            if scheduler in (None, "local"):
-                own_cluster, client = local_cluster(int(workers or os.cpu_count() or 1), dashboard=dashboard)
-                if dashboard and progress:
-                    print(f"dashboard: {client.dashboard_link}", file=sys.stderr, flush=True)
-            else:
-                try:
-                    client = Client(scheduler, timeout=30)
-                except (OSError, TimeoutError, ValueError) as exc:
-                    raise ConfigError(f"scheduler = {scheduler!r}: cannot connect ({exc})") from None
+            own_cluster, client = local_cluster(int(workers or os.cpu_count() or 1), dashboard=dashboard)
+            if dashboard and progress:
+                print(f"dashboard: {client.dashboard_link}", file=sys.stderr, flush=True)
         if progress and todo:
             from tqdm import tqdm
 
@@ -681,7 +715,8 @@ def _close_quietly(client: Any, cluster: Any) -> None:
     logging.getLogger("distributed").setLevel(logging.CRITICAL)
     try:
         client.close()
-        cluster.close()
+        if cluster is not None:
+            cluster.close()
     finally:
         logging.getLogger("distributed").setLevel(level)
         _restore_sigint(previous)
