@@ -62,7 +62,8 @@ def cmd_steady(args: argparse.Namespace) -> int:
     speeds = [float(s) for s in grid(args.speed, "--speed", "m/s", max_count=10_000)]
     for s in speeds:
         if s <= 0:
-            raise ConfigError(f"--speed {args.speed!r}: steady turning needs speeds > 0 m/s")
+            raise ConfigError(f"--speed {format(s, 'g')!r}: steady turning needs speeds > 0 m/s"
+                              + (f" (in {args.speed!r})" if format(s, "g") != args.speed else ""))
     alphas = alpha_grid(args.alpha)
     check_articulation(veh, alphas)
     rule: Any
