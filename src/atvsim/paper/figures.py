@@ -353,6 +353,7 @@ def reproduce(
     *,
     vehicle: Vehicle | None = None,
     force: bool = True,
+    resume: bool = False,
 ) -> list[Path]:
     """Write PNG and CSV for each requested figure, and REPORT.md, into ``out_dir``.
 
@@ -366,6 +367,10 @@ def reproduce(
         Defaults to the preset ``paper-fig5``.
     force : bool, optional
         Overwrite existing files (default True); with False an existing file is refused.
+    resume : bool, optional
+        Finish an interrupted reproduction into ``out_dir`` (of the same request: the caller checks that):
+        a figure whose CSV and PNG are both there is kept (every file is written atomically, so a file
+        there is complete), the others and REPORT.md are written.
 
     Returns
     -------
@@ -379,6 +384,8 @@ def reproduce(
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ConfigError(f"out = {str(out)!r}: exists and is not a directory")
+    done = {n for n in which if resume and (out / f"{n}.csv").is_file() and (out / f"{n}.png").is_file()}
+    force = force or resume
     targets = [out / f"{n}.{ext}" for n in which for ext in ("csv", "png")] + [out / "REPORT.md"]
     if not force:
         for t in targets:  # refuse before writing anything, so no run is left half-done
@@ -386,6 +393,8 @@ def reproduce(
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
     for name in which:
+        if name in done:
+            continue
         data_fn, plot_fn = FIGURES[name]
         df = data_fn(veh)
         _save_csv(df, out / f"{name}.csv", force)

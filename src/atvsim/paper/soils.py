@@ -386,7 +386,7 @@ OUTPUTS = (("drawbar", drawbar_data, _plot_drawbar), ("steady", steady_data, _pl
 
 
 def reproduce_soils(out_dir: str | os.PathLike[str], *, vehicle: Vehicle | None = None,
-                    force: bool = True) -> list[Path]:
+                    force: bool = True, resume: bool = False) -> list[Path]:
     """Write the soil study's CSV and PNG files and its REPORT.md into ``out_dir``.
 
     Parameters
@@ -398,6 +398,9 @@ def reproduce_soils(out_dir: str | os.PathLike[str], *, vehicle: Vehicle | None 
     force : bool, optional
         Overwrite existing files (default True); with False an existing file is refused before
         anything is written.
+    resume : bool, optional
+        Finish an interrupted study into ``out_dir`` (of the same request: the caller checks that): an
+        output whose CSV and PNG are both there is kept and its CSV read back for REPORT.md.
 
     Returns
     -------
@@ -409,6 +412,8 @@ def reproduce_soils(out_dir: str | os.PathLike[str], *, vehicle: Vehicle | None 
     if out.exists() and not out.is_dir():
         raise ConfigError(f"out = {str(out)!r}: exists and is not a directory")
     targets = [out / f"{n}.{ext}" for n, _, _ in OUTPUTS for ext in ("csv", "png")] + [out / "REPORT.md"]
+    done = {n for n, _, _ in OUTPUTS if resume and (out / f"{n}.csv").is_file() and (out / f"{n}.png").is_file()}
+    force = force or resume
     if not force:
         for t in targets:
             check_writable(t, force=False)
@@ -416,13 +421,16 @@ def reproduce_soils(out_dir: str | os.PathLike[str], *, vehicle: Vehicle | None 
     data: dict[str, pd.DataFrame] = {}
     written: list[Path] = []
     for name, data_fn, plot_fn in OUTPUTS:
+        if name in done:  # complete (atomic writes): read back for the report
+            data[name] = pd.read_csv(out / f"{name}.csv")
+            continue
         df = data_fn(veh)
         data[name] = df
         write_text_atomic(out / f"{name}.csv", df.to_csv(index=False, float_format="%.10g"), force=force)
         save_png(plot_fn(df, veh), out / f"{name}.png", dpi=150, force=force)
         written += [out / f"{name}.csv", out / f"{name}.png"]
     text = report_markdown(veh, data["drawbar"], data["steady"], data["skid"], data["fig7_soil"],
-                           [p.name for p in written])
+                           [f"{n}.{ext}" for n, _, _ in OUTPUTS for ext in ("csv", "png")])
     write_text_atomic(out / "REPORT.md", text, force=force)
     written.append(out / "REPORT.md")
     return written
