@@ -161,8 +161,9 @@ def frame_plan(duration: float, fps: float = 15.0, speedup: float | None = None,
         speedup = max(1.0, duration * fps / (MAX_FRAMES - 1)) if duration > 0 else 1.0
     speedup = v.real(names[1], speedup, gt=0, unit="")
     count = duration * fps / speedup  # a float: inf for a speed-up near zero, never an integer overflow
-    if not count + 1 <= FRAME_LIMIT:
-        raise ConfigError(f"{names[1]} = {speedup:g}: {duration:g} s at {fps:g} frames/s make {count + 1:.4g} "
+    if not count + 1 <= FRAME_LIMIT + 1e-9:
+        shown = str(math.floor(count) + 1) if count < 1e12 else "more than 1e12"
+        raise ConfigError(f"{names[1]} = {speedup:g}: {duration:g} s at {fps:g} frames/s make {shown} "
                           f"frames, at most {FRAME_LIMIT} (each is held in memory); give {names[1]} >= "
                           f"{duration * fps / (FRAME_LIMIT - 1):.3g} or fewer frames per second")
     return fps, speedup, int(math.floor(count + 1e-9)) + 1

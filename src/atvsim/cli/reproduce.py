@@ -34,6 +34,7 @@ def register(sub: Any) -> None:
 
 
 def _targets(figure: str, out: Path) -> list[Path]:
+    from ..paper.figures import FIGURES
     from ..paper.soils import OUTPUTS
 
     soils = [out / f"{n}.{e}" for n, _, _ in OUTPUTS for e in ("csv", "png")] + [out / "REPORT.md"]
