@@ -23,8 +23,8 @@ chunk])``, so a chunk's runs do not depend on which worker runs it or when.
 Output folder: ``manifest.json`` (what the sweep is, with a hash of its
 specification) and ``parts/chunk-NNNNNN.parquet``, one file per finished chunk,
 written atomically as soon as the chunk arrives and carrying the same hash in
-its Parquet metadata. A run holds an OS lock on ``.lock`` in the folder: a
-second run into it is refused. A part whose hash is not the manifest's is an
+its Parquet metadata. A run holds an OS lock on ``.lock`` in the folder (and
+removes it when done): a second run into it is refused. A part whose hash is not the manifest's is an
 error (on resume and in `load_sweep`), never served; ``force`` removes only the
 files a sweep writes. Together the parts are a
 Parquet dataset (``pandas.read_parquet(out / "parts")`` or `load_sweep`).
@@ -344,6 +344,8 @@ class SweepReport:
 def _rate(runs: int, seconds: float) -> str:
     """The speed of a sweep in words that show it: runs per second, or seconds per run below one a second."""
     per_s = runs / seconds
+    if per_s >= 100:
+        return f"{per_s:.0f} runs/s"
     return f"{per_s:.3g} runs/s" if per_s >= 1 else f"{seconds / runs:.3g} s per run"
 
 
