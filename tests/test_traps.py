@@ -160,6 +160,10 @@ def test_angles_beyond_the_articulation_limit_are_refused(capsys, tmp_path):
     assert "paper-fig5" in err
     one_line_error(["kinematics", "--alpha", "0.1:0.9:9"], capsys, "alpha = 0.9")
     one_line_error(["kinematics", "--vehicle", "bv206-class", "--alpha", "0.61"], capsys, "0.6 rad")
+    one_line_error(["path", "--steer", "ramp:0:1:1", "--t-end", "2", "--out", str(tmp_path / "p.csv")], capsys,
+                   "highest value 1 rad", "articulation limit")
+    one_line_error(["stability", "--speed", "1", "--alpha", "0.3,0.9"], capsys, "alpha = 0.9 rad")
+    assert list(tmp_path.iterdir()) == []
     code, out, _ = run_main(["kinematics", "--alpha", f"-{limit}:{limit}:3"], capsys)
     assert code == 0 and len(out.splitlines()) == 4  # the limit itself is allowed
     # a vehicle without steering data: a warning, one line, and the table
@@ -258,7 +262,10 @@ def test_files_in_the_working_folder_never_replace_a_preset_or_a_soil(tmp_path, 
     assert load_soil("dry-sand").k_phi == 1528.43 and load_soil("./dry-sand").k_phi == 9000.0
     code, _, err = run_main(["steady", "--alpha", "0.3"], capsys)  # default --terrain firm, a folder "firm" here
     assert code == 0, err
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["dry-sand", "firm", "paper-fig5", "soft"]
+    Path("mycar").write_text(fake_vehicle)  # a file without the .toml suffix is named as a path
+    one_line_error(["kinematics", "--vehicle", "mycar", "--alpha", "0.4"], capsys, "unknown vehicle preset 'mycar'",
+                   "./mycar")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["dry-sand", "firm", "mycar", "paper-fig5", "soft"]
 
 
 def test_the_one_rule_of_names_and_paths():

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import PAPER_VEHICLE, VEHICLE_HELP, number, vehicle
+from ._common import PAPER_VEHICLE, VEHICLE_HELP, check_articulation, number, vehicle
 
 
 def register(sub: Any) -> None:
@@ -16,7 +16,8 @@ def register(sub: Any) -> None:
                         "ramp:START:STOP:DURATION[:T0], step:TIME:BEFORE:AFTER, "
                         "sine:AMPLITUDE:PERIOD[:OFFSET[:PHASE]], table:FILE.csv.")
     pa.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
-    pa.add_argument("--steer", required=True, help="articulation angle profile, rad")
+    pa.add_argument("--steer", required=True, help="articulation angle profile, rad (within the vehicle's "
+                    "articulation limit, paper-fig5: 0.8 rad)")
     pa.add_argument("--speed", default="1.0", help="front CG speed profile, m/s (default 1)")
     pa.add_argument("--t-end", type=number(), required=True, help="end time, s (> 0)")
     pa.add_argument("--dt", type=number(), default=0.01, help="output interval, s (> 0; default 0.01)")
@@ -37,6 +38,8 @@ def cmd_path(args: argparse.Namespace) -> int:
     if args.plot:
         check_writable(args.plot, force=args.force)
     steer = parse_profile(args.steer, name="--steer")
+    for bound, x in zip(("lowest", "highest"), steer.bounds()):
+        check_articulation(veh, [x], option=f"--steer {steer.spec()!r}: its {bound} value {x:g} rad")
     speed = parse_profile(args.speed, name="--speed")
     res = simulate_path(veh, steer, speed, args.t_end, dt=args.dt)
     res.to_csv(args.out, force=args.force)

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..sim.assembly import FORMULATIONS
-from ._common import PAPER_VEHICLE, VEHICLE_HELP, vehicle, write_table
+from ._common import PAPER_VEHICLE, VEHICLE_HELP, check_articulation, vehicle, write_table
 
 
 def register(sub: Any) -> None:
@@ -86,6 +86,7 @@ def cmd_stability(args: argparse.Namespace) -> int:
     terrain = load_terrain(args.terrain)
     speeds = speed_grid(args.speed)
     alphas = _floats(args.alpha, "--alpha", "rad")
+    check_articulation(veh, alphas)
     xlim = None
     if args.xlim:
         lim = _floats(args.xlim, "--xlim", "1/s")
