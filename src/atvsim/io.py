@@ -32,8 +32,8 @@ except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]
 
 __all__ = ["atomic_write", "check_writable", "clean_stale_parts", "FolderLock", "MAX_INPUT_BYTES", "parquet_bytes",
-           "path_exists", "file_reference", "is_path", "read_input", "read_text", "read_toml", "resolve_input", "show_path",
-           "write_bytes_atomic", "write_text_atomic"]
+           "path_exists", "file_reference", "is_path", "read_input", "read_text", "read_toml", "resolve_input",
+           "show_path", "write_bytes_atomic", "write_text_atomic"]
 
 #: Largest input file (TOML, CSV) read, bytes.
 MAX_INPUT_BYTES = 64 * 2**20

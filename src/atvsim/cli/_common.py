@@ -13,7 +13,8 @@ import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["Parser", "PAPER_VEHICLE", "VEHICLE_HELP", "grid", "alpha_grid", "articulation_limit", "check_articulation", "vehicle", "speed_value", "number", "integer", "Progress", "json_table",
+__all__ = ["Parser", "PAPER_VEHICLE", "VEHICLE_HELP", "grid", "alpha_grid", "articulation_limit", "check_articulation",
+           "vehicle", "speed_value", "number", "integer", "Progress", "json_table",
            "write_table", "user_path", "wrote", "one_line"]
 
 #: A command-line word that is a value, not an option, when it starts with "-": a negative number or a range
