@@ -11,8 +11,7 @@ The track width is not a vehicle parameter yet: it is drawn as
 
 Frames are spaced ``speedup / fps`` seconds of simulated time apart; by
 default ``speedup`` is chosen so that the whole run takes at most
-`MAX_FRAMES` frames (a 50 s run: 150 frames at 15 frames/s, 5x speed); more
-than `FRAME_LIMIT` frames are refused (`frame_plan` checks the options).
+`MAX_FRAMES` frames (a 50 s run: 150 frames at 15 frames/s, 5x speed).
 GIF is written with Pillow (matplotlib's PillowWriter); MP4 (H.264) with the
 ffmpeg binary shipped by imageio-ffmpeg (extra ``atvsim[interop]``). No
 display is needed (the Agg canvas).
@@ -32,8 +31,8 @@ from . import _validate as v
 from .errors import ConfigError
 from .io import check_writable
 
-__all__ = ["animate", "AnimationInfo", "TRACK_WIDTH_FRACTION", "MAX_FRAMES", "FRAME_LIMIT", "FRONT_COLOR",
-           "REAR_COLOR", "TRACK_COLOR", "frame_plan", "unit_outline"]
+__all__ = ["animate", "AnimationInfo", "TRACK_WIDTH_FRACTION", "MAX_FRAMES", "FRONT_COLOR", "REAR_COLOR",
+           "TRACK_COLOR", "unit_outline"]
 
 #: Drawn track width as a fraction of the gauge B (the vehicle has no track-width field yet).
 TRACK_WIDTH_FRACTION = 0.25
