@@ -4,6 +4,7 @@ preset files read directly, arithmetic."""
 
 import argparse
 import math
+import re
 from importlib import resources
 from pathlib import Path
 
@@ -212,7 +213,8 @@ def test_a_finished_sweep_leaves_no_lock_and_reports_its_rate(tmp_path, capsys):
                              "--no-progress"], capsys)
     assert code == 0, err
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["manifest.json", "parts"]
-    assert "0 runs/s" not in err and ("runs/s" in err or "s per run" in err)
+    rate = re.search(r", ([\d.]+) (runs/s|s per run);", err)
+    assert rate is not None and float(rate.group(1)) > 0, err
     from atvsim.sim.sweep import SweepReport
 
     slow = SweepReport(out=tmp_path, runs=4, chunks=2, computed=[0, 1], seconds=10.0, status_counts={"ok": 4})
