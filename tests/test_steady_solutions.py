@@ -64,13 +64,17 @@ def test_sweep_and_command_line_report_the_count_and_the_note(turn, capsys):
     tab = steady_sweep(VEH, FirmGround(), [0.6, ALPHA], [SPEED])
     row = tab[tab.alpha_rad == ALPHA].iloc[0]
     assert row.n_solutions >= 2 and "returned" in row.note
-    assert main(["steady", "--terrain", "firm", "--alpha", str(ALPHA), "--speed", str(SPEED)]) == 0
+    assert main(["steady", "--terrain", "firm", "--alpha", str(ALPHA), "--speed", str(SPEED), "--verbose"]) == 0
     out, err = capsys.readouterr()
     header, line = out.splitlines()[:2]
     cols = header.split(",")
     assert cols[-2:] == ["n_solutions", "note"]
     assert int(line.split(",")[cols.index("n_solutions")]) >= 2
     assert "steady states found; returned R1 = 1.58" in err
+    # without --verbose: one summary line (the note column holds the note)
+    assert main(["steady", "--terrain", "firm", "--alpha", str(ALPHA), "--speed", str(SPEED)]) == 0
+    out_quiet, err_quiet = capsys.readouterr()
+    assert out_quiet == out and len(err_quiet.splitlines()) == 1 and "1 with more than one steady state" in err_quiet
     # without the search the columns say one solution and no note
     quiet = steady_turn(VEH, FirmGround(), ALPHA, SPEED, search=False)
     assert quiet.n_solutions == 1 and quiet.note == "" and quiet.R1 == pytest.approx(turn.R1, rel=1e-9)
