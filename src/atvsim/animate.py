@@ -41,6 +41,9 @@ __all__ = ["animate", "snapshot", "AnimationInfo", "TRACK_WIDTH_FRACTION", "MAX_
 TRACK_WIDTH_FRACTION = 0.25
 #: Largest number of frames chosen by default (``speedup`` grows to fit the run).
 MAX_FRAMES = 150
+#: Most frames an animation may have: every frame is held in memory until the file is written (640 x 480
+#: pixels: 0.9 MB a frame, 0.9 GB for 1000 frames).
+FRAME_LIMIT = 1000
 #: Body colours of the front and rear unit, and of the tracks (RGB hex).
 FRONT_COLOR = "#1f77b4"
 REAR_COLOR = "#d62728"
@@ -143,6 +146,32 @@ def _write_mp4(path: Path, frames: list[np.ndarray], fps: float) -> None:
     gen.close()
 
 
+def frame_plan(duration: float, fps: float = 15.0, speedup: float | None = None, *,
+               names: tuple[str, str] = ("fps", "speedup")) -> tuple[float, float, int]:
+    """Check the frame rate and speed-up of an animation of ``duration`` s; return ``(fps, speedup, frames)``.
+
+    Called by `animate`, and before a run by whoever will animate it (``atvsim simulate --animate``), so
+    that a bad option is refused before any work. ``names`` are the names the messages give the two values.
+
+    Raises
+    ------
+    ConfigError
+        ``fps`` outside (0, 120] frames/s, ``speedup`` not > 0, or more than `FRAME_LIMIT` frames (with the
+        smallest speed-up that fits).
+    """
+    fps = v.real(names[0], fps, gt=0, le=120, unit="frames/s")
+    if speedup is None:
+        speedup = max(1.0, duration * fps / (MAX_FRAMES - 1)) if duration > 0 else 1.0
+    speedup = v.real(names[1], speedup, gt=0, unit="")
+    count = duration * fps / speedup  # a float: inf for a speed-up near zero, never an integer overflow
+    if not count + 1 <= FRAME_LIMIT + 1e-9:
+        shown = str(math.floor(count) + 1) if count < 1e12 else "more than 1e12"
+        raise ConfigError(f"{names[1]} = {speedup:g}: {duration:g} s at {fps:g} frames/s make {shown} "
+                          f"frames, at most {FRAME_LIMIT} (each is held in memory); give {names[1]} >= "
+                          f"{duration * fps / (FRAME_LIMIT - 1):.3g} or fewer frames per second")
+    return fps, speedup, int(math.floor(count + 1e-9)) + 1
+
+
 def animate(
     result: Any,
     path: str | os.PathLike[str],
@@ -187,7 +216,7 @@ def animate(
     """
     p = Path(path)
     suffix = p.suffix.lower()
-    fps = v.real("fps", fps, gt=0, le=120, unit="frames/s")
+    fps = v.real("fps", fps, gt=0, le=120, unit="frames/s")  # before the run's data (frame_plan below)
     _check_format(suffix)
     veh, w_px, h_px = _checked(result, size, view, window)
     if suffix == ".mp4" and (w_px % 2 or h_px % 2):
@@ -198,10 +227,7 @@ def animate(
     t = np.asarray(result["t_s"], dtype=float)
     t0, t1 = float(t[0]), float(t[-1])
     duration = t1 - t0
-    if speedup is None:
-        speedup = max(1.0, duration * fps / (MAX_FRAMES - 1)) if duration > 0 else 1.0
-    speedup = v.real("speedup", speedup, gt=0, unit="")
-    n_frames = int(math.floor(duration * fps / speedup + 1e-9)) + 1
+    fps, speedup, n_frames = frame_plan(duration, fps, speedup)
     times = t0 + np.arange(n_frames) * speedup / fps
     fig, ax, draw, views = _scene(result, veh, times, widths, (w_px, h_px), view, window)
     frames: list[np.ndarray] = []
