@@ -12,6 +12,9 @@ Layers: ``atvsim.model`` (what is simulated), ``atvsim.sim`` (how),
 units-free core); ``atvsim.plot``, ``atvsim.io`` and ``atvsim.cli`` at the edge.
 """
 
+from .analysis.drawbarfit import fit_drawbar
+from .analysis.estimate import FitResult
+from .analysis.fit import fit
 from .analysis.kinematics import kinematics_table, steady_no_slip
 from .analysis.linearize import OperatingPoint, linearize
 from .analysis.path import simulate_path
@@ -62,6 +65,7 @@ __all__ = [
     "Event",
     "EventRecord",
     "FirmGround",
+    "FitResult",
     "LiftOff",
     "METHODS",
     "Model",
@@ -92,6 +96,8 @@ __all__ = [
     "TimeResponse",
     "Unit",
     "Vehicle",
+    "fit",
+    "fit_drawbar",
     "kinematics_table",
     "list_presets",
     "list_soils",

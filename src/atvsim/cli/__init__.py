@@ -16,15 +16,15 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import ConfigError, FileKindError, OutputExistsError, SimulationError
-from . import (drawbar, fmu, kinematics, maneuver, paper, path, presets, reproduce, simulate, soils, stability,
-               steady, sweep)
+from . import (drawbar, fit, fit_drawbar, fmu, kinematics, maneuver, paper, path, presets, reproduce, simulate, soils,
+               stability, steady, sweep)
 from ._common import Parser, one_line, user_path
 
 __all__ = ["main", "COMMANDS", "one_line"]
 
 #: The command modules, in the order of ``atvsim --help``.
-COMMANDS = (kinematics, path, reproduce, simulate, steady, stability, sweep, maneuver, drawbar, soils, fmu, paper,
-            presets)
+COMMANDS = (kinematics, path, reproduce, simulate, steady, stability, sweep, maneuver, drawbar, fit, fit_drawbar, soils,
+            fmu, paper, presets)
 
 
 def parser() -> argparse.ArgumentParser:
@@ -38,7 +38,7 @@ def parser() -> argparse.ArgumentParser:
 
 
 #: Options naming files or folders to write (``~`` is expanded in them).
-_PATH_ARGS = ("out", "plot")
+_PATH_ARGS = ("out", "plot", "write_toml")
 _HINTS = {"sweep": "run it with atvsim sweep FILE --out FOLDER", "scenario": "run it with atvsim simulate FILE"}
 
 
