@@ -28,7 +28,7 @@ from ..model.soil import PARAMETERS, Soil, load_soil
 from ..model.vehicle import Vehicle, load_vehicle
 from .drawbar import COLUMNS, drawbar_curve
 from .estimate import DEFAULT_RCOND, FitResult, solve, uncertainty
-from .fit import _bounds, _per_column, read_table
+from .fit import _bounds, _per_column, check_cells, read_table
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -119,6 +119,7 @@ def fit_drawbar(
     if columns is None and isinstance(sigma, Mapping):  # the columns given a noise level are the fitted ones
         columns = [str(c) for c in sigma]
     cols, notes = _drawbar_columns(df, columns)
+    check_cells(df, cols)
     sig = _per_column("sigma", sigma, cols)
     wts = _per_column("weights", weights, cols)
     scales = {}

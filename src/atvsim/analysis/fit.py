@@ -41,7 +41,7 @@ from .estimate import DEFAULT_RCOND, FitResult, solve, uncertainty
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["fit", "read_log", "read_table", "parameter_value", "parameter_unit", "DEFAULT_REL_STEP", "FIT_OPTIONS"]
+__all__ = ["fit", "read_log", "read_table", "check_cells", "parameter_value", "parameter_unit", "DEFAULT_REL_STEP", "FIT_OPTIONS"]
 
 #: Relative step of the forward differences (of max(|value|, scale)); docs/fit.md gives its error.
 DEFAULT_REL_STEP = 1e-3
@@ -89,17 +89,19 @@ def read_table(measured: Any, xcol: str, *, where: str, increasing: bool) -> pd.
         raise ConfigError(f"{where}: column {dup[0]!r} appears twice")
     if len(df) < 2:
         raise ConfigError(f"{where}: {len(df)} rows; at least 2 are needed")
+    bad: dict[str, str] = {}  # per column, the first cell that is not a finite number (checked where used)
     for c in df.columns:
         if df[c].dtype.kind != "f":
-            bad = next((k for k, x in enumerate(df[c]) if not _is_number(x)), None)
-            if bad is not None:
-                raise ConfigError(f"{where}: column {c}, row {bad + 1}: {df[c].iloc[bad]!r} is not a finite number "
-                                  "(leave a cell empty for a gap)")
+            k = next((k for k, x in enumerate(df[c]) if not _is_number(x)), None)
+            if k is not None:
+                bad[c] = f"{where}: column {c}, row {k + 1}: {df[c].iloc[k]!r} is not a finite number " \
+                         "(leave a cell empty for a gap)"
             df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
-        arr = df[c].to_numpy()
-        inf = np.flatnonzero(np.isinf(arr))
-        if inf.size:
-            raise ConfigError(f"{where}: column {c}, row {inf[0] + 1}: {arr[inf[0]]!r} is not finite")
+        inf = np.flatnonzero(np.isinf(df[c].to_numpy()))
+        if inf.size and c not in bad:
+            bad[c] = f"{where}: column {c}, row {inf[0] + 1}: {df[c].iloc[inf[0]]!r} is not finite"
+    df.attrs["bad_cells"] = bad
+    check_cells(df, [xcol])
     if not increasing:
         return df.reset_index(drop=True)
     t = df[xcol].to_numpy()
@@ -113,6 +115,14 @@ def read_table(measured: Any, xcol: str, *, where: str, increasing: bool) -> pd.
         raise ConfigError(f"{where}: {xcol}, row {k + 2} = {t[k + 1]!r} s is not after row {k + 1} = {t[k]!r} s: "
                           "times must increase")
     return df.reset_index(drop=True)
+
+
+def check_cells(table: pd.DataFrame, columns: Sequence[str]) -> None:
+    """Refuse text, 'nan' or infinite cells in the used ``columns`` of a table from `read_table`."""
+    bad = table.attrs.get("bad_cells", {})
+    for c in columns:
+        if c in bad:
+            raise ConfigError(bad[c])
 
 
 def _is_number(x: Any) -> bool:
@@ -324,6 +334,7 @@ def _drive_inputs(model: Model, log: pd.DataFrame, inputs: Sequence[str]) -> Mod
             raise ConfigError(f"inputs: {c!r} is not in the log")
     if not inputs:
         return model
+    check_cells(log, inputs)
     rows = log[["t_s", "alpha_rad"]].dropna()
     if len(rows) < 2:
         raise ConfigError("inputs: alpha_rad has fewer than 2 values in the log")
@@ -428,6 +439,7 @@ def fit(
     if columns is None and isinstance(sigma, Mapping):  # the columns given a noise level are the fitted ones
         columns = [str(c) for c in sigma]
     cols, notes = _choose_columns(base, log, columns, inputs)
+    check_cells(log, [*cols, *inputs])
     sig = _per_column("sigma", sigma, cols)
     wts = _per_column("weights", weights, cols)
     scales = _scales(log, cols, sig)
@@ -449,38 +461,34 @@ def fit(
     def weighted(Y: np.ndarray) -> np.ndarray:
         return ((Y - meas) * w[None, :])[mask]
 
-    cache: dict[bytes, np.ndarray] = {}
+    cache: dict[bytes, np.ndarray] = {}  # the model's values at the last point evaluated
+
+    def values(theta: np.ndarray) -> np.ndarray:
+        key = theta.tobytes()
+        if key not in cache:
+            cache.clear()
+            cache[key] = runs(theta[None, :])[0]
+        return cache[key]
 
     def residual(theta: np.ndarray) -> np.ndarray:
-        r = weighted(runs(theta[None, :])[0])
-        cache.clear()
-        cache[theta.tobytes()] = r
-        return r
+        return weighted(values(theta))
 
     def jacobian(theta: np.ndarray) -> np.ndarray:
         h = rel_step * np.maximum(np.abs(theta), typical)
         h = np.where(theta + h > hi, -h, h)
-        r0 = cache.get(theta.tobytes())
-        pts = theta[None, :] + np.diag(h)
-        if r0 is None:
-            pts = np.vstack([theta[None, :], pts])
-        Y = runs(pts)
-        rs = [weighted(y) for y in Y]
-        if r0 is None:
-            r0, rs = rs[0], rs[1:]
-        return np.column_stack([(ri - r0) / hj for ri, hj in zip(rs, h)])
+        Y = runs(theta[None, :] + np.diag(h))
+        r0 = residual(theta)
+        return np.column_stack([(weighted(y) - r0) / hj for y, hj in zip(Y, h)])
 
-    r_start = residual(start)
-    if not np.all(np.isfinite(r_start)):
+    if not np.all(np.isfinite(residual(start))):
         raise SimulationError(f"the model at the start values does not run through the log ({runs.last_message}); "
                               "check the model, x0 and the start values")
     sol = solve(residual, jacobian, start, lo, hi, typical, max_nfev=max_nfev)
     theta = np.asarray(sol.x, dtype=float)
-    J = jacobian(theta)  # at the optimum, from its own run
-    r = cache.get(theta.tobytes(), sol.fun)
-    unc = uncertainty(J, r, theta, typical, names, level=level, absolute_sigma=absolute_sigma, rcond=rcond)
+    J = np.asarray(sol.jac, dtype=float)  # trf evaluates the Jacobian at every accepted point: this is at theta
+    Y = values(theta)
+    unc = uncertainty(J, weighted(Y), theta, typical, names, level=level, absolute_sigma=absolute_sigma, rcond=rcond)
     fitted_model, fitted_x0 = base.with_parameters(dict(zip(names, theta)), where="fit")
-    Y = runs(theta[None, :])[0]
     import pandas as pd
 
     fitted = pd.DataFrame({"t_s": times, **{c: Y[:, k] for k, c in enumerate(cols)}})
