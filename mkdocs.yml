@@ -42,6 +42,7 @@ nav:
       - Batches and sweeps (Dask): sweeps.md
       - Linear models, stability, FMU, animation: interop.md
       - Standard manoeuvres: maneuvers.md
+      - Parameters from measurements: fit.md
   - Examples gallery: examples.md
   - Performance: performance.md
   - API reference:

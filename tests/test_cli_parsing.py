@@ -6,6 +6,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -122,6 +123,7 @@ def _json_commands():
     return found
 
 
+FIT_INPUTS = Path(__file__).resolve().parent / "fit_inputs"
 #: The shortest useful arguments of each JSON-writing command (one that is missing here fails the test).
 JSON_ARGS = {
     ("kinematics",): ["--alpha", "-0.4:0.4:3"],  # alpha = 0: infinite radii
@@ -130,6 +132,9 @@ JSON_ARGS = {
     ("presets",): [],
     ("stability",): ["--speed", "1,2"],
     ("drawbar",): ["--soil", "dry-sand", "--slip", "-0.2:0.8:6"],  # negative slips: braking
+    ("fit",): [str(FIT_INPUTS / "log.csv"), "--scenario", str(FIT_INPUTS / "scenario.toml"), "--params", "terrain.mu"],
+    ("fit-drawbar",): [str(FIT_INPUTS / "pull.csv"), "--vehicle", "paper-fig5", "--soil", "dry-sand",
+                       "--params", "c,phi"],  # c and phi cannot be told apart: null intervals
 }
 
 

@@ -35,10 +35,16 @@ CASES = {
     "clayey-soil": (Model(VEH, SoilGround(soil="clayey-soil"), TrackSpeedDrive.equal(1.0), STEER),
                     ("terrain.soil.phi", "terrain.soil.K"), SIGMA_MOTION, {"v1x": 0.5}),
 }
-#: Noise draws per case (the coverage of a 95 % interval over n draws has a standard deviation of
-#: sqrt(0.95 * 0.05 / n): 3.1 % at 50).
-DRAWS = 50
+#: Noise draws per case. The coverage of a 95 % interval over n draws has a standard deviation of
+#: sqrt(0.95 * 0.05 / n); at n = 50 all draws cover with probability 0.95^50 = 7.7 %, outside 90-99 %
+#: (the first run of this test, at 50 draws, gave 50 of 50 for phi on dry sand); at n = 100 the chance
+#: of landing outside 90-99 % is 0.6 % above and 1.1 % below.
+DRAWS = 100
 SEED = 24
+#: The coverage logs are 3 s long, and their runs use rtol = 1e-5: the model error (1e-5 relative) is far
+#: below the noise, and the differences' error (about 1e-2 relative) moves the intervals by about 1 %.
+COVERAGE_T_END = 3.0
+COVERAGE_OPTIONS = atvsim.SolverOptions(rtol=1e-5, atol=1e-7)
 
 
 def truth_of(model, paths):
@@ -47,8 +53,8 @@ def truth_of(model, paths):
     return np.array([parameter_value(model, p) for p in paths])
 
 
-def clean_log(model, x0):
-    return atvsim.simulate(model, T_END, x0=x0, dt=DT, **FIT_OPTIONS).to_pandas()
+def clean_log(model, x0, t_end=T_END):
+    return atvsim.simulate(model, t_end, x0=x0, dt=DT, **FIT_OPTIONS).to_pandas()
 
 
 def perturbed(model, paths, factor):
@@ -66,25 +72,32 @@ def test_no_noise_recovers_the_truth(case):
     assert all(res.identifiable) and np.all(np.isfinite(res.std_error))
 
 
+@pytest.mark.timeout(1200)
 @pytest.mark.parametrize("case", list(CASES))
 def test_intervals_cover_the_truth_in_90_to_99_percent_of_noise_draws(case):
     model, paths, sigma, x0 = CASES[case]
     truth = truth_of(model, paths)
-    log = clean_log(model, x0)
+    log = clean_log(model, x0, COVERAGE_T_END)
     rng = np.random.default_rng(SEED)
     hits = np.zeros(len(paths))
-    s2 = []
+    est, se, s2 = [], [], []
     for _ in range(DRAWS):
         noisy = log.copy()
         for col, s in sigma.items():
             noisy[col] += rng.normal(0.0, s, len(noisy))
-        res = atvsim.fit(model, noisy, paths, x0=x0, sigma=sigma)
+        res = atvsim.fit(model, noisy, paths, x0=x0, sigma=sigma, options=COVERAGE_OPTIONS)
         hits += (res.ci_low <= truth) & (truth <= res.ci_high)
+        est.append(res.estimate)
+        se.append(res.std_error)
         s2.append(res.residual_variance)
     coverage = hits / DRAWS
-    print(f"{case}: coverage {dict(zip(paths, coverage))}, mean residual variance {np.mean(s2):.3f}")
+    calibration = np.std(est, axis=0, ddof=1) / np.mean(se, axis=0)  # scatter of the estimates / reported error
+    print(f"{case}: coverage {dict(zip(paths, coverage))}, scatter / std_error {calibration}, "
+          f"mean residual variance {np.mean(s2):.3f}")
     # the residuals were scaled by the true noise: their variance estimate is about 1
     assert abs(np.mean(s2) - 1.0) < 0.05
+    # the reported standard errors are the scatter of the estimates (the sample's own error: 7 % at 100)
+    assert np.all((0.75 < calibration) & (calibration < 1.3)), calibration
     assert np.all((0.90 <= coverage) & (coverage <= 0.99)), dict(zip(paths, coverage))
 
 
@@ -140,11 +153,12 @@ def test_drawbar_no_noise_recovers_phi_and_K():
     assert res.model.phi == pytest.approx(28.0, rel=1e-6) and "K" not in res.model.assumptions
 
 
+@pytest.mark.timeout(1200)
 def test_drawbar_intervals_cover_the_truth():
     sand = atvsim.load_soil("dry-sand")
-    table = drawbar_table(sand, np.linspace(0.02, 0.8, 30))[["slip", "drawbar_pull_N"]]
+    table = drawbar_table(sand, np.linspace(0.02, 0.8, 12))[["slip", "drawbar_pull_N"]]
     rng = np.random.default_rng(SEED)
-    hits, n = np.zeros(2), 100
+    hits, n = np.zeros(2), DRAWS
     for _ in range(n):
         noisy = table.copy()
         noisy["drawbar_pull_N"] += rng.normal(0.0, 5.0, len(noisy))

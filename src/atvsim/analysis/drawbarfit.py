@@ -27,7 +27,7 @@ from ..errors import ConfigError
 from ..model.soil import PARAMETERS, Soil, load_soil
 from ..model.vehicle import Vehicle, load_vehicle
 from .drawbar import COLUMNS, drawbar_curve
-from .estimate import DEFAULT_RCOND, FitResult, solve, uncertainty
+from .estimate import DEFAULT_RCOND, FitResult, Problem, least_squares_fit
 from .fit import _bounds, _per_column, check_cells, read_table
 
 if TYPE_CHECKING:
@@ -99,11 +99,50 @@ def fit_drawbar(
     FitResult
         Its ``model`` is the fitted `Soil`.
     """
-    import pandas as pd
-
     veh = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
     sl = load_soil(soil)
     df = _table(table)
+    names = _names(params)
+    start = np.array([float(getattr(sl, n)) for n in names])
+    lo, hi = _bounds(names, start, bounds)
+    if columns is None and isinstance(sigma, Mapping):  # the columns given a noise level are the fitted ones
+        columns = [str(c) for c in sigma]
+    cols, notes = _drawbar_columns(df, columns)
+    check_cells(df, cols)
+    sig, wts = _per_column("sigma", sigma, cols), _per_column("weights", weights, cols)
+    scales = {}
+    for c in cols:
+        spread = float(np.nanstd(df[c].to_numpy()))
+        if c not in sig and not spread > 0:
+            raise ConfigError(f"columns: {c!r} is constant in the table: no spread to scale it; give its sigma")
+        scales[c] = sig.get(c, spread)
+    slips = df["slip"].to_numpy()
+    problem = Problem(names=tuple(names), units=tuple(PARAMETERS[n] for n in names), start=start, lower=lo, upper=hi,
+                      columns=tuple(cols), xname="slip", x=slips, measured=df[cols].to_numpy(),
+                      weight=np.array([wts.get(c, 1.0) / scales[c] for c in cols]), scales=scales, notes=tuple(notes))
+    count = [0]
+
+    def curves(thetas: np.ndarray) -> np.ndarray:
+        out = np.full((thetas.shape[0], slips.size, len(cols)), np.nan)
+        for k, theta in enumerate(thetas):
+            count[0] += 1
+            try:
+                trial = sl.replace(**{n: float(x) for n, x in zip(names, theta)})
+                out[k] = drawbar_curve(veh, trial, slips, pressure=pressure, track_width=track_width)[cols].to_numpy()
+            except ConfigError:  # outside a soil parameter's range: no curve (the solver steps back)
+                pass
+        return out
+
+    def model_of(theta: np.ndarray) -> tuple[Soil, dict[str, float]]:
+        return _fitted_soil(sl, names, theta), {}
+
+    return least_squares_fit(problem, curves, rel_step=DRAWBAR_REL_STEP, level=v.real("level", level, gt=0, lt=1),
+                             absolute_sigma=bool(absolute_sigma), rcond=v.real("rcond", rcond, gt=0, lt=1),
+                             max_nfev=v.integer("max_nfev", max_nfev, ge=1, le=100000), model_of=model_of,
+                             count=lambda: count[0], failure=lambda: "the start soil gives no drawbar curve")
+
+
+def _names(params: Any) -> list[str]:
     if isinstance(params, str):
         params = [p.strip() for p in params.split(",") if p.strip()]
     names = [str(p).removeprefix("terrain.").removeprefix("soil.") for p in params]
@@ -114,71 +153,16 @@ def fit_drawbar(
             raise ConfigError(f"params: {n!r} is not a soil parameter; allowed are {', '.join(PARAMETERS)}")
     if len(set(names)) != len(names):
         raise ConfigError("params: a parameter is named twice")
-    start = np.array([float(getattr(sl, n)) for n in names])
-    lo, hi = _bounds(names, start, bounds)
-    if columns is None and isinstance(sigma, Mapping):  # the columns given a noise level are the fitted ones
-        columns = [str(c) for c in sigma]
-    cols, notes = _drawbar_columns(df, columns)
-    check_cells(df, cols)
-    sig = _per_column("sigma", sigma, cols)
-    wts = _per_column("weights", weights, cols)
-    scales = {}
-    for c in cols:
-        spread = float(np.nanstd(df[c].to_numpy()))
-        if c not in sig and not spread > 0:
-            raise ConfigError(f"columns: {c!r} is constant in the table: no spread to scale it; give its sigma")
-        scales[c] = sig.get(c, spread)
-    level = v.real("level", level, gt=0, lt=1)
-    slips = df["slip"].to_numpy()
-    meas = df[cols].to_numpy()
-    mask = ~np.isnan(meas)
-    w = np.array([wts.get(c, 1.0) / scales[c] for c in cols])
-    count = [0]
+    return names
 
-    def curve(theta: np.ndarray) -> np.ndarray:
-        count[0] += 1
-        try:
-            trial = sl.replace(**{n: float(x) for n, x in zip(names, theta)})
-            out = drawbar_curve(veh, trial, slips, pressure=pressure, track_width=track_width)
-        except ConfigError:
-            return np.full(meas.shape, np.nan)
-        return out[cols].to_numpy()
 
-    def residual(theta: np.ndarray) -> np.ndarray:
-        return ((curve(theta) - meas) * w[None, :])[mask]
-
-    typical = np.where(start != 0, np.abs(start), np.where(np.isfinite(hi - lo), hi - lo, 1.0))
-
-    def jacobian(theta: np.ndarray) -> np.ndarray:
-        r0 = residual(theta)
-        h = DRAWBAR_REL_STEP * np.maximum(np.abs(theta), typical)
-        h = np.where(theta + h > hi, -h, h)
-        return np.column_stack([(residual(theta + np.eye(len(theta))[j] * h[j]) - r0) / h[j]
-                                for j in range(len(theta))])
-
-    r_start = residual(start)
-    if not np.all(np.isfinite(r_start)):  # pragma: no cover - the start soil is valid, so is its curve
-        raise ConfigError("fit_drawbar: the start soil gives no drawbar curve for this vehicle")
-    sol = solve(residual, jacobian, start, lo, hi, typical, max_nfev=v.integer("max_nfev", max_nfev, ge=1, le=100000))
-    theta = np.asarray(sol.x, dtype=float)
-    J = jacobian(theta)
-    unc = uncertainty(J, residual(theta), theta, typical, names, level=level, absolute_sigma=absolute_sigma,
-                      rcond=v.real("rcond", rcond, gt=0, lt=1))
-    fitted_soil = sl.replace(**{n: float(x) for n, x in zip(names, theta)}, name=f"{sl.name or 'soil'}-fitted",
-                             description=f"{sl.name or 'soil'} with {', '.join(names)} fitted to a drawbar table",
-                             source=f"atvsim fit_drawbar ({', '.join(names)}); the other parameters from "
-                             f"{sl.name or 'the start soil'}: {sl.source}",
-                             assumed={k: why for k, why in sl.assumptions.items() if k not in names})
-    Y = curve(theta)
-    fitted = pd.DataFrame({"slip": slips, **{c: Y[:, k] for k, c in enumerate(cols)}})
-    measured = pd.DataFrame({"slip": slips, **{c: meas[:, k] for k, c in enumerate(cols)}})
-    return FitResult(names=tuple(names), units=tuple(PARAMETERS[n] for n in names), start=start, estimate=theta,
-                     std_error=unc.std_error, ci_low=unc.ci_low, ci_high=unc.ci_high, identifiable=unc.identifiable,
-                     covariance=unc.covariance, correlation=unc.correlation, singular_values=unc.singular_values,
-                     statement=unc.statement, level=level, residual_variance=unc.residual_variance,
-                     n_residuals=int(mask.sum()), dof=unc.dof, columns=tuple(cols), measured=measured, fitted=fitted,
-                     column_scale=scales, success=bool(sol.status > 0), message=str(sol.message), nfev=count[0],
-                     notes=tuple(notes), model=fitted_soil)
+def _fitted_soil(sl: Soil, names: Sequence[str], theta: np.ndarray) -> Soil:
+    """The start soil with the fitted values, renamed, its source saying so, and no 'assumed' for them."""
+    label = sl.name or "soil"
+    return sl.replace(**{n: float(x) for n, x in zip(names, theta)}, name=f"{label}-fitted",
+                      description=f"{label} with {', '.join(names)} fitted to a drawbar table",
+                      source=f"atvsim fit_drawbar ({', '.join(names)}); the other parameters from {label}: {sl.source}",
+                      assumed={k: why for k, why in sl.assumptions.items() if k not in names})
 
 
 def _drawbar_columns(df: pd.DataFrame, columns: Sequence[str] | None) -> tuple[list[str], list[str]]:

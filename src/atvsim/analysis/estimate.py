@@ -30,7 +30,7 @@ from ..errors import ConfigError
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["FitResult", "TABLE_COLUMNS", "DEFAULT_RCOND", "solve", "uncertainty"]
+__all__ = ["FitResult", "Problem", "TABLE_COLUMNS", "DEFAULT_RCOND", "least_squares_fit", "solve", "uncertainty"]
 
 #: The columns of `FitResult.to_pandas` (and of the ``atvsim fit`` table).
 TABLE_COLUMNS = ("parameter", "estimate", "std_error", "ci_low", "ci_high", "unit")
@@ -208,7 +208,7 @@ def _label_unit(column: str, units: dict[str, tuple[str, str, str]]) -> tuple[st
 
 def solve(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable[[np.ndarray], np.ndarray],
           start: np.ndarray, lower: np.ndarray, upper: np.ndarray, scale: np.ndarray, *, max_nfev: int,
-          tol: float = 1e-10) -> Any:
+          tol: float = 1e-8) -> Any:
     """`scipy.optimize.least_squares` (trf) from ``start`` within [lower, upper]; returns its result."""
     from scipy.optimize import least_squares
 
@@ -307,3 +307,94 @@ def _statement(names: Sequence[str], ident: np.ndarray, null: np.ndarray, sv: np
     good = [n for n, ok in zip(names, ident) if ok]
     tail = f"; determined: {', '.join(good)}" if good else "; no parameter is determined"
     return "; ".join(parts) + " (reported with infinite intervals)" + tail
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """A weighted least-squares problem: measured columns against a model of parameters.
+
+    ``measured`` is (rows, columns) with NaN at gaps; each column's residuals are multiplied by ``weight``
+    (its extra weight over its scale); ``typical`` scales the parameters (and their difference steps).
+    """
+
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    start: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    columns: tuple[str, ...]
+    xname: str
+    x: np.ndarray
+    measured: np.ndarray
+    weight: np.ndarray
+    scales: dict[str, float]
+    notes: tuple[str, ...] = ()
+
+    @property
+    def mask(self) -> np.ndarray:
+        return ~np.isnan(self.measured)
+
+    @property
+    def typical(self) -> np.ndarray:
+        width = self.upper - self.lower
+        return np.where(self.start != 0, np.abs(self.start), np.where(np.isfinite(width), width, 1.0))
+
+    def weighted(self, Y: np.ndarray) -> np.ndarray:
+        """The weighted residuals of model values ``Y`` (rows, columns), gaps left out."""
+        return ((Y - self.measured) * self.weight[None, :])[self.mask]
+
+
+def least_squares_fit(problem: Problem, evaluate: Callable[[np.ndarray], np.ndarray], *, rel_step: float,
+                      level: float, absolute_sigma: bool, rcond: float, max_nfev: int, model_of: Callable[
+                          [np.ndarray], tuple[Any, dict[str, float]]], count: Callable[[], int],
+                      failure: Callable[[], str]) -> FitResult:
+    """Solve ``problem`` with ``evaluate`` ((k, p) parameter sets -> (k, rows, columns) values, NaN: no value).
+
+    The sensitivities are forward differences of relative step ``rel_step`` (of max(|value|, typical)),
+    stepping down from an upper bound; ``model_of`` gives the fitted model and initial states,
+    ``count`` the model evaluations made, ``failure`` why the last evaluation gave no values.
+    """
+    from ..errors import SimulationError
+
+    hi, typical = problem.upper, problem.typical
+    cache: dict[bytes, np.ndarray] = {}  # the model's values at the last point evaluated
+
+    def values(theta: np.ndarray) -> np.ndarray:
+        key = theta.tobytes()
+        if key not in cache:
+            cache.clear()
+            cache[key] = evaluate(theta[None, :])[0]
+        return cache[key]
+
+    def residual(theta: np.ndarray) -> np.ndarray:
+        return problem.weighted(values(theta))
+
+    def jacobian(theta: np.ndarray) -> np.ndarray:
+        h = rel_step * np.maximum(np.abs(theta), typical)
+        h = np.where(theta + h > hi, -h, h)
+        Y = evaluate(theta[None, :] + np.diag(h))
+        r0 = residual(theta)
+        return np.column_stack([(problem.weighted(y) - r0) / hj for y, hj in zip(Y, h)])
+
+    if not np.all(np.isfinite(residual(problem.start))):
+        raise SimulationError(f"the model at the start values gives no values for the data ({failure()}); "
+                              "check the model and the start values")
+    sol = solve(residual, jacobian, problem.start, problem.lower, hi, typical, max_nfev=max_nfev)
+    theta = np.asarray(sol.x, dtype=float)
+    J = np.asarray(sol.jac, dtype=float)  # trf evaluates the Jacobian at every accepted point: this is at theta
+    Y = values(theta)
+    unc = uncertainty(J, problem.weighted(Y), theta, typical, problem.names, level=level,
+                      absolute_sigma=absolute_sigma, rcond=rcond)
+    fitted_model, x0 = model_of(theta)
+    import pandas as pd
+
+    cols = problem.columns
+    fitted = pd.DataFrame({problem.xname: problem.x, **{c: Y[:, k] for k, c in enumerate(cols)}})
+    measured = pd.DataFrame({problem.xname: problem.x, **{c: problem.measured[:, k] for k, c in enumerate(cols)}})
+    return FitResult(names=problem.names, units=problem.units, start=problem.start, estimate=theta,
+                     std_error=unc.std_error, ci_low=unc.ci_low, ci_high=unc.ci_high, identifiable=unc.identifiable,
+                     covariance=unc.covariance, correlation=unc.correlation, singular_values=unc.singular_values,
+                     statement=unc.statement, level=level, residual_variance=unc.residual_variance,
+                     n_residuals=int(problem.mask.sum()), dof=unc.dof, columns=cols, measured=measured,
+                     fitted=fitted, column_scale=dict(problem.scales), success=bool(sol.status > 0),
+                     message=str(sol.message), nfev=count(), notes=problem.notes, model=fitted_model, x0=x0)

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..core import state as S
-from ..errors import ConfigError, SimulationError
+from ..errors import ConfigError
 from ..model.profiles import Constant, Profile, Table
 from ..model.soil import PARAMETERS as SOIL_UNITS
 from ..model.vehicle import Vehicle
@@ -36,7 +36,7 @@ from ..sim.batch import simulate_batch
 from ..sim.options import SolverOptions
 from ..sim.results import UNITS, TimeResponse, column_name
 from ..sim.runs import response_labels
-from .estimate import DEFAULT_RCOND, FitResult, solve, uncertainty
+from .estimate import DEFAULT_RCOND, FitResult, Problem, least_squares_fit
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -425,78 +425,45 @@ def fit(
     log = read_log(measured)
     inputs = tuple(inputs)
     base = _drive_inputs(model, log, inputs)
+    names, start = _start_values(base, params, x0)
+    lo, hi = _bounds(names, start, bounds)
+    if columns is None and isinstance(sigma, Mapping):  # the columns given a noise level are the fitted ones
+        columns = [str(c) for c in sigma]
+    cols, notes = _choose_columns(base, log, columns, inputs)
+    check_cells(log, [*cols, *inputs])
+    sig, wts = _per_column("sigma", sigma, cols), _per_column("weights", weights, cols)
+    scales = _scales(log, cols, sig)
+    meas = log[cols].to_numpy()
+    empty = [c for c, ok in zip(cols, (~np.isnan(meas)).any(axis=0)) if not ok]
+    if empty:
+        raise ConfigError(f"columns: {empty[0]!r} has no value in the log")
+    problem = Problem(names=tuple(names), units=tuple(parameter_unit(n) for n in names), start=start, lower=lo,
+                      upper=hi, columns=tuple(cols), xname="t_s", x=log["t_s"].to_numpy(), measured=meas,
+                      weight=np.array([wts.get(c, 1.0) / scales[c] for c in cols]), scales=scales, notes=tuple(notes))
+    opts = options if options is not None else SolverOptions(**FIT_OPTIONS)
+    runs = _Runs(base, names, problem.x, cols, x0, opts, threads)
+
+    def model_of(theta: np.ndarray) -> tuple[Model, dict[str, float]]:
+        m, fx0 = base.with_parameters(dict(zip(names, theta)), where="fit")
+        return m, {**dict(x0 or {}), **fx0}
+
+    return least_squares_fit(problem, runs, rel_step=v.real("rel_step", rel_step, gt=0, le=0.1),
+                             level=v.real("level", level, gt=0, lt=1), absolute_sigma=bool(absolute_sigma),
+                             rcond=v.real("rcond", rcond, gt=0, lt=1),
+                             max_nfev=v.integer("max_nfev", max_nfev, ge=1, le=100000), model_of=model_of,
+                             count=lambda: runs.nfev, failure=lambda: runs.last_message)
+
+
+def _start_values(base: Model, params: Any, x0: Mapping[str, float] | None) -> tuple[list[str], np.ndarray]:
+    """The parameter paths and their start values (checked: every path exists, the start is valid)."""
     if isinstance(params, str):
         params = [p.strip() for p in params.split(",") if p.strip()]
-    names = list(params)
+    names = [str(p) for p in params]
     if not names:
         raise ConfigError("params: empty; name at least one parameter path (e.g. terrain.mu)")
     if len(set(names)) != len(names):
         raise ConfigError("params: a parameter is named twice")
     given = dict(params) if isinstance(params, Mapping) else {}
     start = np.array([float(given[n]) if n in given else parameter_value(base, n, x0) for n in names])
-    base.with_parameters(dict(zip(names, start)), where="params")  # every path exists and the start is valid
-    lo, hi = _bounds(names, start, bounds)
-    if columns is None and isinstance(sigma, Mapping):  # the columns given a noise level are the fitted ones
-        columns = [str(c) for c in sigma]
-    cols, notes = _choose_columns(base, log, columns, inputs)
-    check_cells(log, [*cols, *inputs])
-    sig = _per_column("sigma", sigma, cols)
-    wts = _per_column("weights", weights, cols)
-    scales = _scales(log, cols, sig)
-    rel_step = v.real("rel_step", rel_step, gt=0, le=0.1)
-    level = v.real("level", level, gt=0, lt=1)
-    rcond = v.real("rcond", rcond, gt=0, lt=1)
-    max_nfev = v.integer("max_nfev", max_nfev, ge=1, le=100000)
-    opts = options if options is not None else SolverOptions(**FIT_OPTIONS)
-    times = log["t_s"].to_numpy()
-    meas = log[cols].to_numpy()
-    mask = ~np.isnan(meas)
-    if not mask.any(axis=0).all():
-        empty = [c for c, ok in zip(cols, mask.any(axis=0)) if not ok]
-        raise ConfigError(f"columns: {empty[0]!r} has no value in the log")
-    w = np.array([wts.get(c, 1.0) / scales[c] for c in cols])
-    runs = _Runs(base, names, times, cols, x0, opts, threads)
-    typical = np.where(start != 0, np.abs(start), np.where(np.isfinite(hi - lo), hi - lo, 1.0))
-
-    def weighted(Y: np.ndarray) -> np.ndarray:
-        return ((Y - meas) * w[None, :])[mask]
-
-    cache: dict[bytes, np.ndarray] = {}  # the model's values at the last point evaluated
-
-    def values(theta: np.ndarray) -> np.ndarray:
-        key = theta.tobytes()
-        if key not in cache:
-            cache.clear()
-            cache[key] = runs(theta[None, :])[0]
-        return cache[key]
-
-    def residual(theta: np.ndarray) -> np.ndarray:
-        return weighted(values(theta))
-
-    def jacobian(theta: np.ndarray) -> np.ndarray:
-        h = rel_step * np.maximum(np.abs(theta), typical)
-        h = np.where(theta + h > hi, -h, h)
-        Y = runs(theta[None, :] + np.diag(h))
-        r0 = residual(theta)
-        return np.column_stack([(weighted(y) - r0) / hj for y, hj in zip(Y, h)])
-
-    if not np.all(np.isfinite(residual(start))):
-        raise SimulationError(f"the model at the start values does not run through the log ({runs.last_message}); "
-                              "check the model, x0 and the start values")
-    sol = solve(residual, jacobian, start, lo, hi, typical, max_nfev=max_nfev)
-    theta = np.asarray(sol.x, dtype=float)
-    J = np.asarray(sol.jac, dtype=float)  # trf evaluates the Jacobian at every accepted point: this is at theta
-    Y = values(theta)
-    unc = uncertainty(J, weighted(Y), theta, typical, names, level=level, absolute_sigma=absolute_sigma, rcond=rcond)
-    fitted_model, fitted_x0 = base.with_parameters(dict(zip(names, theta)), where="fit")
-    import pandas as pd
-
-    fitted = pd.DataFrame({"t_s": times, **{c: Y[:, k] for k, c in enumerate(cols)}})
-    measured_df = pd.DataFrame({"t_s": times, **{c: meas[:, k] for k, c in enumerate(cols)}})
-    return FitResult(names=tuple(names), units=tuple(parameter_unit(n) for n in names), start=start, estimate=theta,
-                     std_error=unc.std_error, ci_low=unc.ci_low, ci_high=unc.ci_high, identifiable=unc.identifiable,
-                     covariance=unc.covariance, correlation=unc.correlation, singular_values=unc.singular_values,
-                     statement=unc.statement, level=level, residual_variance=unc.residual_variance,
-                     n_residuals=int(mask.sum()), dof=unc.dof, columns=tuple(cols), measured=measured_df,
-                     fitted=fitted, column_scale=scales, success=bool(sol.status > 0), message=str(sol.message),
-                     nfev=runs.nfev, notes=tuple(notes), model=fitted_model, x0={**dict(x0 or {}), **fitted_x0})
+    base.with_parameters(dict(zip(names, start)), where="params")
+    return names, start
