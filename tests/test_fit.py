@@ -114,7 +114,7 @@ def test_two_cg_heights_from_a_straight_run_are_not_determined():
     assert res.identifiable == (True, False, False)
     assert np.all(np.isinf(res.std_error[1:])) and np.all(np.isinf(res.ci_low[1:])) and np.all(np.isinf(res.ci_high[1:]))
     assert abs(res.estimate[0] - 0.08) < 4 * res.std_error[0]  # one draw: within 4 standard errors (p < 1e-4)
-    assert "vehicle.h1c" in res.statement and "vehicle.h2c" in res.statement and "determined: terrain.f_r" in res.statement
+    assert "vehicle.h1c" in res.statement and "vehicle.h2c" in res.statement and "Determined: terrain.f_r." in res.statement
     table = res.to_pandas()
     assert list(table.columns) == ["parameter", "estimate", "std_error", "ci_low", "ci_high", "unit"]
 

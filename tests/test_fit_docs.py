@@ -49,10 +49,12 @@ def test_the_page_runs_and_its_outputs_are_current(tmp_path):
         lo, hi = map(float, line.split(",")[3:5])
         assert lo <= truth <= hi, line
     assert "cannot tell apart c and phi" in (tmp_path / "drawbar-c-phi-K.txt").read_text()
+    # with c held: K's interval holds the truth; phi lies a little more than two standard errors away (the page
+    # says so: this draw is one of the one in twenty whose 95 % interval misses)
     both = (tmp_path / "drawbar-phi-K.txt").read_text().splitlines()
-    for line, truth in zip(both[1:3], (28.0, 0.025)):
-        lo, hi = map(float, line.split(",")[3:5])
-        assert lo <= truth <= hi, line
+    phi, K = ([float(x) for x in line.split(",")[1:5]] for line in both[1:3])
+    assert K[2] <= 0.025 <= K[3]
+    assert 2.0 < abs(phi[0] - 28.0) / phi[1] < 2.5 and not phi[2] <= 28.0 <= phi[3]
 
 
 @pytest.mark.parametrize("a, b, same", [("x,1.0000001,inf\n", "x,1.0000002,inf\n", True),

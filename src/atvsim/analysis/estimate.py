@@ -293,8 +293,9 @@ def _statement(names: Sequence[str], ident: np.ndarray, null: np.ndarray, sv: np
         return (f"all {len(names)} parameters are determined by the data (smallest / largest singular value "
                 f"{ratio:.3g}, threshold {rcond:g})")
     parts = []
-    for k, vec in enumerate(null):
+    for vec in null:
         members = [(names[j], vec[j]) for j in range(len(names)) if vec[j] ** 2 > NULL_SHARE]
+        members = members or [(names[j], vec[j]) for j in np.argsort(-np.abs(vec))[:2]]
         if len(members) == 1:
             j = names.index(members[0][0])
             what = "does not depend on" if not np.any(J[:, j]) else "cannot determine"
@@ -302,11 +303,12 @@ def _statement(names: Sequence[str], ident: np.ndarray, null: np.ndarray, sv: np
         else:
             combo = " and ".join(n for n, _ in members)
             dirn = ", ".join(f"{c:+.3g} {n}" for n, c in members)
-            parts.append(f"the data cannot tell apart {combo} (changing them together along relative changes "
-                         f"{dirn} leaves the fit unchanged)")
+            parts.append(f"the data cannot tell apart {combo}: changing them together along the relative "
+                         f"direction ({dirn}) leaves the fit unchanged")
+    bad = [n for n, ok in zip(names, ident) if not ok]
     good = [n for n, ok in zip(names, ident) if ok]
-    tail = f"; determined: {', '.join(good)}" if good else "; no parameter is determined"
-    return "; ".join(parts) + " (reported with infinite intervals)" + tail
+    return ("; ".join(parts) + f". Infinite intervals: {', '.join(bad)}. "
+            + (f"Determined: {', '.join(good)}." if good else "No parameter is determined."))
 
 
 @dataclass(frozen=True, eq=False)
