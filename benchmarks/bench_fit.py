@@ -2,12 +2,12 @@
 
 The log: the seed paper's Fig. 7 manoeuvre (alpha ramps from pi/12 to pi/4 in 10 s, then holds; PI
 speed hold at 1 m/s; paper-fig5 vehicle on firm ground), 1001 rows, with Gaussian noise of known
-standard deviation on x1, y1, theta1, v1x, w1 and F1L. The fit starts 10 % away from the truth for
-mu, f_r, h1c, h2c and I1z.
+standard deviation on x1, y1, theta1, v1x, w1 and F1L, started at 1 m/s heading 0.1 rad. The fit
+starts 10 % away from the truth for mu, f_r, h1c and the initial speed and heading.
 
 ``--defaults`` also refits the same log with the forward-difference step and the run tolerances
-halved: the estimates and standard errors must move by less than 0.1 % of the standard error
-(estimates) and 0.1 % (standard errors).
+halved and prints how far the estimates move (relative, and in standard errors) and the standard
+errors (relative).
 
 Run:  python benchmarks/bench_fit.py [--repeat N] [--defaults]
 """
@@ -27,9 +27,9 @@ from atvsim.analysis.fit import DEFAULT_REL_STEP, FIT_OPTIONS, parameter_value
 VEH = atvsim.preset("paper-fig5")
 TRUTH = Model(VEH, FirmGround(mu=0.6, f_r=0.06), SpeedHold(speed=1.0),
               PrescribedSteer(alpha=Ramp(start=math.pi / 12, stop=math.pi / 4, duration=10.0)))
-PARAMS = ["terrain.mu", "terrain.f_r", "vehicle.h1c", "vehicle.h2c", "vehicle.I1z"]
+PARAMS = ["terrain.mu", "terrain.f_r", "vehicle.h1c", "x0.v1x", "x0.theta1"]
 SIGMA = {"x1_m": 0.02, "y1_m": 0.02, "theta1_rad": 0.005, "v1x_m_s": 0.01, "w1_rad_s": 0.005, "F1L_N": 1.0}
-X0 = {"v1x": 1.0}
+X0 = {"v1x": 1.0, "theta1": 0.1}
 
 
 def log() -> object:
@@ -47,13 +47,13 @@ def main() -> None:
     ap.add_argument("--defaults", action="store_true", help="also halve the step and the tolerances")
     args = ap.parse_args()
     data = log()
-    truth = np.array([parameter_value(TRUTH, p) for p in PARAMS])
-    start = TRUTH.with_parameters({p: v * 1.1 for p, v in zip(PARAMS, truth)})[0]
+    truth = np.array([parameter_value(TRUTH, p, X0) for p in PARAMS])
+    start = {p: v * 1.1 for p, v in zip(PARAMS, truth)}  # start values 10 % off (x0.* too)
     print(f"log: {len(data)} rows x {len(SIGMA)} columns; {len(PARAMS)} parameters")
     times, res = [], None
     for _ in range(args.repeat):
         t0 = time.perf_counter()
-        res = atvsim.fit(start, data, PARAMS, x0=X0, sigma=SIGMA)
+        res = atvsim.fit(TRUTH, data, start, x0=X0, sigma=SIGMA)
         times.append(time.perf_counter() - t0)
     assert res is not None
     print(f"fit: median {np.median(times):.2f} s (of {', '.join(f'{t:.2f}' for t in times)} s), {res.nfev} runs, "
@@ -61,13 +61,15 @@ def main() -> None:
     print(res.to_pandas().assign(truth=truth).to_string(index=False))
     print(res.statement)
     if args.defaults:
-        half = atvsim.fit(start, data, PARAMS, x0=X0, sigma=SIGMA, rel_step=DEFAULT_REL_STEP / 2,
+        half = atvsim.fit(TRUTH, data, start, x0=X0, sigma=SIGMA, rel_step=DEFAULT_REL_STEP / 2,
                           options=SolverOptions(rtol=FIT_OPTIONS["rtol"] / 2, atol=FIT_OPTIONS["atol"] / 2))
-        de = np.abs(half.estimate - res.estimate) / res.std_error
-        ds = np.abs(half.std_error / res.std_error - 1.0)
-        print("halving rel_step and the tolerances moves the estimates by "
-              + ", ".join(f"{x:.2e}" for x in de) + " standard errors and the standard errors by "
-              + ", ".join(f"{x:.2e}" for x in ds) + " (relative)")
+        with np.errstate(invalid="ignore", divide="ignore"):
+            dr = np.abs(half.estimate / res.estimate - 1.0)
+            de = np.abs(half.estimate - res.estimate) / res.std_error
+            ds = np.abs(half.std_error / res.std_error - 1.0)
+        print("halving rel_step and the tolerances moves the estimates by " + ", ".join(f"{x:.1e}" for x in dr)
+              + " (relative), " + ", ".join(f"{x:.1e}" for x in de) + " standard errors; the standard errors by "
+              + ", ".join(f"{x:.1e}" for x in ds) + " (relative)")
 
 
 if __name__ == "__main__":

@@ -12,8 +12,10 @@ trust-region reflective, within bounds). At the optimum, with ``J`` the Jacobian
 - the singular values of the scaled sensitivity matrix ``J diag(scale)`` (the response to
   relative changes of the parameters). A singular value below ``rcond`` times the largest
   marks a direction of the parameters the data cannot determine: every parameter with a share
-  of that direction gets an infinite standard error and interval and ``identifiable = False``,
-  and `FitResult.statement` names them.
+  of that direction above `NULL_SHARE` gets an infinite standard error and interval and
+  ``identifiable = False``, and `FitResult.statement` names them; a smaller share still widens
+  a parameter's interval, as if that direction's singular value were ``rcond`` times the largest
+  (a lower bound of its uncertainty).
 """
 
 from __future__ import annotations
@@ -266,9 +268,13 @@ def uncertainty(J: np.ndarray, r: np.ndarray, estimate: np.ndarray, scale: np.nd
     null = Vt[~keep]  # rows: not-determined directions (in scaled parameters)
     share = np.sum(null ** 2, axis=0) if null.size else np.zeros(p)
     ident = share <= NULL_SHARE
-    # covariance on the determined subspace, back in the parameters' units
+    # covariance, back in the parameters' units. A not-determined direction counts with its singular value
+    # raised to rcond * largest: a lower bound of its true uncertainty, so a parameter with a small share of
+    # it gets at least that share of it, not a narrow interval that ignores where the other one wanders
     inv = np.zeros_like(sv)
     inv[keep] = 1.0 / sv[keep] ** 2
+    if top > 0:
+        inv[~keep] = 1.0 / (rcond * top) ** 2
     cov_s = (Vt.T * inv) @ Vt * s2
     cov = cov_s * scale[:, None] * scale[None, :]
     cov[~ident, :] = np.nan
