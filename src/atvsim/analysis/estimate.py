@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, SimulationError
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -362,8 +362,6 @@ def least_squares_fit(problem: Problem, evaluate: Callable[[np.ndarray], np.ndar
     stepping down from an upper bound; ``model_of`` gives the fitted model and initial states,
     ``count`` the model evaluations made, ``failure`` why the last evaluation gave no values.
     """
-    from ..errors import SimulationError
-
     hi, typical = problem.upper, problem.typical
     cache: dict[bytes, np.ndarray] = {}  # the model's values at the last point evaluated
 
@@ -381,6 +379,14 @@ def least_squares_fit(problem: Problem, evaluate: Callable[[np.ndarray], np.ndar
         h = rel_step * np.maximum(np.abs(theta), typical)
         h = np.where(theta + h > hi, -h, h)
         Y = evaluate(theta[None, :] + np.diag(h))
+        bad = [j for j in range(theta.size) if not np.all(np.isfinite(problem.weighted(Y[j])))]
+        if bad:  # a run beside the point fails (a bound of validity, an event): step the other way
+            h[bad] = -h[bad]
+            Y[bad] = evaluate(theta[None, :] + np.diag(h)[bad])
+            for j in bad:
+                if not np.all(np.isfinite(problem.weighted(Y[j]))):
+                    raise SimulationError(f"the runs on both sides of {problem.names[j]} = {theta[j]:.6g} give no "
+                                          f"values for the data ({failure()}); bound it (bounds) or start elsewhere")
         r0 = residual(theta)
         return np.column_stack([(problem.weighted(y) - r0) / hj for y, hj in zip(Y, h)])
 
