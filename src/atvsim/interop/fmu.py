@@ -30,11 +30,13 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import keyword
 import math
 import pickle
 import re
 import sys
 import tempfile
+import unicodedata
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -52,7 +54,8 @@ from ..sim.options import SolverOptions
 from ..sim.results import UNITS
 from ..sim.stepper import Stepper, constant_inputs, model_inputs
 
-__all__ = ["FmuVariable", "FMI_UNITS", "fmu_variables", "export_fmu", "load_resources", "stepper_from"]
+__all__ = ["FmuVariable", "FMI_UNITS", "IDENTIFIER_MAX", "fmu_variables", "model_identifier", "export_fmu",
+           "load_resources", "stepper_from"]
 
 #: atvsim unit -> (FMI unit name, SI base-unit exponents) for ``UnitDefinitions``.
 FMI_UNITS: dict[str, tuple[str, dict[str, int]]] = {
@@ -75,7 +78,8 @@ FMI_UNITS: dict[str, tuple[str, dict[str, int]]] = {
     "N m s/rad": ("N.m.s/rad", {"kg": 1, "m": 2, "s": -1, "rad": -1}),
 }
 
-_VEHICLE_UNITS = {"m1": "kg", "m2": "kg", "I1z": "kg m^2", "I2z": "kg m^2"}  # the other symbols are lengths, m
+_VEHICLE_UNITS = {"m1": "kg", "m2": "kg", "I1z": "kg m^2", "I2z": "kg m^2", "Jt1": "kg m^2", "Jt2": "kg m^2"}
+# the other vehicle symbols are lengths, m
 _TERRAIN_UNITS = {"regularisation_speed": "m/s", "mu": "1", "f_r": "1", "eps_steer": "1", "eps_long": "1"}
 _PART_UNITS = {
     "drive": {"kp": "N/(m/s)", "ki": "N/m", "max_thrust": "N", "min_speed": "m/s", "split.front_share": "1",
@@ -200,21 +204,47 @@ def fmu_variables(model: Model, x0: np.ndarray, options: SolverOptions) -> list[
     return out
 
 
-def _identifier(name: str) -> str:
-    ident = re.sub(r"\W", "_", name or "atvsim")
-    return ident if re.match(r"[A-Za-z]", ident) else f"atvsim_{ident}"
+#: Longest model identifier, characters: it names the FMU's binaries (``binaries/win64/IDENT.dll``), whose
+#: entry names must stay far below the 255-byte limit of a file name.
+IDENTIFIER_MAX = 48
+#: Words an identifier may not be: it is a Python class name and an FMI ``modelIdentifier`` (C syntax).
+_RESERVED = frozenset(keyword.kwlist) | frozenset(
+    "auto break case char const continue default do double else enum extern float for goto if inline int long "
+    "register restrict return short signed sizeof static struct switch typedef union unsigned void volatile "
+    "while bool true false".split())
+
+
+def model_identifier(name: str) -> str:
+    """The FMI model identifier of a model called ``name``: a C identifier of ASCII letters, digits and
+    underscores, at most `IDENTIFIER_MAX` characters, the same for the same name.
+
+    ASCII letters and digits are kept (accents dropped), every other run of characters becomes one
+    underscore; a name that was not all ASCII or was shortened ends in ``_`` and 8 hex digits of its
+    SHA-256, so two such names stay apart. An empty name is ``atvsim``; one that does not start with a
+    letter, or is a C or Python keyword, gets the prefix ``atvsim_``.
+    """
+    text = unicodedata.normalize("NFKD", name).encode("ascii", "ignore").decode("ascii")
+    ident = re.sub(r"[^A-Za-z0-9]+", "_", text).strip("_")
+    if not ident:
+        ident = "atvsim"
+    elif not ident[0].isalpha() or ident in _RESERVED:
+        ident = f"atvsim_{ident}"
+    if not name.isascii() or len(ident) > IDENTIFIER_MAX:
+        digest = hashlib.sha256(name.encode("utf-8")).hexdigest()[:8]
+        ident = f"{ident[:IDENTIFIER_MAX - 9].rstrip('_')}_{digest}"
+    return ident
 
 
 def _entry_module(identifier: str, description: str) -> tuple[str, str]:
     """(module name, source) of the FMU's entry module, named by a hash of its content and of the
     slave's source (pythonfmu imports it by name: two FMUs with different code must not share it)."""
     slave_src = (Path(__file__).with_name("fmu_slave.py")).read_bytes()
-    doc = description.replace('"""', "'''").replace("\\", "/") or "atvsim model"
+    doc = description or "atvsim model"
     src = (f'"""FMU entry module written by atvsim {__version__} (atvsim.interop.fmu): the slave is atvsim\'s."""\n\n'
            "from atvsim.interop.fmu_slave import AtvsimSlave, hold_module_dict\n\n"
            "hold_module_dict(globals())  # see hold_module_dict\n\n\n"
            f"class {identifier}(AtvsimSlave):\n"
-           f'    """{doc}"""\n')
+           f"    {doc!r}\n")  # a literal of any text (quotes, backslashes, non-ASCII)
     digest = hashlib.sha256(src.encode() + slave_src + __version__.encode()).hexdigest()[:16]
     return f"atvsim_fmu_{digest}", src
 
@@ -274,7 +304,7 @@ def export_fmu(
             "method": opts.method, "inputs": list(stepper.input_names)}
     parts = {k: getattr(model, k) for k in ("vehicle", "terrain", "drive", "steer", "events", "gravity",
                                             "formulation", "paper_options", "slope")}
-    identifier = _identifier(name)
+    identifier = model_identifier(name)
     module, src = _entry_module(identifier, description)
     with tempfile.TemporaryDirectory(prefix="atvsim_fmu_") as tmp:
         d = Path(tmp)
@@ -282,9 +312,9 @@ def export_fmu(
         model_file = d / "project" / _MODEL_FILE
         model_file.write_bytes(pickle.dumps({"parts": parts, "x0": x_start, "options": opts}))
         meta_file = d / "project" / _META_FILE
-        meta_file.write_text(json.dumps(meta, indent=1))
+        meta_file.write_text(json.dumps(meta, indent=1), encoding="utf-8")
         entry = d / "project" / f"{module}.py"
-        entry.write_text(src)
+        entry.write_text(src, encoding="utf-8")
         saved = list(sys.path)
         try:
             built = FmuBuilder.build_FMU(entry, dest=d / "out.fmu", project_files=[model_file, meta_file])
@@ -300,7 +330,7 @@ def load_resources(resources: str | Path) -> tuple[Model, np.ndarray, SolverOpti
     Raises `ConfigError` if the FMU was exported by another atvsim version.
     """
     res = Path(resources)
-    meta = json.loads((res / _META_FILE).read_text())
+    meta = json.loads((res / _META_FILE).read_text(encoding="utf-8"))
     if meta.get("atvsim_version") != __version__:
         raise ConfigError(f"FMU: exported by atvsim {meta.get('atvsim_version')}, this environment has atvsim "
                           f"{__version__}; export it again")
