@@ -372,3 +372,62 @@ def test_fmu_in_this_process_keeps_the_entry_module_alive(group_fmu):
         np.testing.assert_allclose(r["alpha"], base["alpha"][:11], rtol=0, atol=1e-8)
     for m in mods:
         assert sys.getrefcount(vars(m)) >= counts[m.__name__], m.__name__
+
+
+PROBE_C = r"""
+/* Heap traffic at exit, as any library's clean-up makes: loaded after the FMU's library, this one is
+   finalised after it, and glibc checks the links of the free lists it takes chunks from. */
+#include <stdlib.h>
+__attribute__((destructor)) static void probe(void) {
+    static void *p[512];
+    for (int i = 0; i < 512; i++) p[i] = malloc(i < 256 ? 136 : 24 + 8 * (i % 32));
+    free(malloc(100000));
+    for (int i = 0; i < 512; i++) free(p[i]);
+}
+"""
+
+AFTER = """
+import ctypes, json, sys
+if sys.argv[1] != "-":
+    from fmpy import simulate_fmu
+    r = simulate_fmu(sys.argv[1], stop_time=1.0, output_interval=0.1, output=["alpha"])
+    print(json.dumps([float(v) for v in r["alpha"]]))
+ctypes.CDLL(sys.argv[2])
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the loader's exit fault is in its Linux binary")
+def test_exit_is_clean_with_heap_traffic_after_the_fmu_library(group_fmu, tmp_path):
+    """The reported crash at exit (SIGABRT, status 134, after correct output): pythonfmu 0.7's library released
+    its interpreter-state holder twice at exit, the second time into the freed block, whose counter is then a
+    link of glibc's free lists; heap traffic after that aborts the process. Measured before
+    atvsim.interop.fmu_slave.anchor_loader_state: "malloc(): unsorted double linked list corrupted", status 134,
+    every run. The probe library alone exits 0 (control)."""
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        pytest.skip("no C compiler to build the heap probe")
+    (tmp_path / "probe.c").write_text(PROBE_C)
+    probe = tmp_path / "probe.so"
+    subprocess.run([cc, "-shared", "-fPIC", "-O1", "-o", str(probe), str(tmp_path / "probe.c")], check=True)
+    path, base = group_fmu
+    env = dict(os.environ, MPLBACKEND="Agg")
+    control = subprocess.run([sys.executable, "-c", AFTER, "-", str(probe)], capture_output=True, text=True, env=env)
+    assert control.returncode == 0, control.stderr[-2000:]
+    for _ in range(2):
+        r = subprocess.run([sys.executable, "-c", AFTER, path, str(probe)], capture_output=True, text=True,
+                           timeout=600, env=env)
+        assert r.returncode == 0, (r.returncode, r.stderr[-2000:])
+        np.testing.assert_allclose(json.loads(r.stdout), base["alpha"][:11], rtol=0, atol=1e-8)
+
+
+def test_anchor_loader_state_touches_only_a_loaded_fmu_library(tmp_path):
+    from atvsim.interop.fmu_slave import anchor_loader_state
+
+    assert anchor_loader_state(tmp_path / "missing.so") is False
+    (tmp_path / "x.so").write_bytes(b"not a library")
+    assert anchor_loader_state(tmp_path / "x.so") is False
+    model = _group_model()
+    path = export_fmu(model, tmp_path / "a.fmu", options=OPTS, name="anchor")
+    with zipfile.ZipFile(path) as z:
+        z.extractall(tmp_path / "a")
+    assert anchor_loader_state(tmp_path / "a" / "binaries" / "linux64" / "anchor.so") is False  # not loaded here

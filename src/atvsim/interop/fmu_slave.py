@@ -10,7 +10,11 @@ state and inputs (a servo's steer moment follows a new reference at once).
 
 from __future__ import annotations
 
+import ctypes
+import os
+import struct
 import sys
+from pathlib import Path
 from typing import Any
 from xml.etree.ElementTree import Element, SubElement
 
@@ -21,9 +25,81 @@ from pythonfmu.default_experiment import DefaultExperiment
 from ..errors import ConfigError, SimulationError
 from .fmu import FMI_UNITS, fmu_variables, load_resources, stepper_from
 
-__all__ = ["AtvsimSlave", "RealWithUnit", "hold_module_dict"]
+__all__ = ["AtvsimSlave", "RealWithUnit", "anchor_loader_state", "hold_module_dict"]
 
 _HELD: list[dict[str, Any]] = []
+
+
+#: The loader's interpreter-state holder in pythonfmu 0.7's Linux binary: a ``std::shared_ptr<PyState>`` in
+#: an anonymous namespace (a local symbol of the library's symbol table).
+_STATE_SYMBOL = "_ZN12_GLOBAL__N_17pyStateE"
+_ENTRY_SYMBOL = "fmi2Instantiate"
+#: Load addresses of the FMU libraries whose state holder has its extra reference (one per loaded copy).
+_ANCHORED: set[int] = set()
+
+
+def _elf_symbols(path: Path, names: set[str]) -> dict[str, tuple[int, int]]:
+    """(value, size) of the named symbols in the ``.symtab`` of a 64-bit little-endian ELF file."""
+    data = path.read_bytes()
+    if data[:6] != b"\x7fELF\x02\x01":
+        return {}
+    shoff, = struct.unpack_from("<Q", data, 0x28)
+    shentsize, shnum = struct.unpack_from("<HH", data, 0x3A)
+    sections = [struct.unpack_from("<IIQQQQIIQQ", data, shoff + i * shentsize) for i in range(shnum)]
+    found: dict[str, tuple[int, int]] = {}
+    for sh in sections:
+        if sh[1] != 2:  # SHT_SYMTAB
+            continue
+        strtab = sections[sh[6]]
+        for off in range(sh[4], sh[4] + sh[5] - 23, 24):
+            st_name, _, _, _, value, size = struct.unpack_from("<IBBHQQ", data, off)
+            start = strtab[4] + st_name
+            name = data[start:data.index(b"\0", start)].decode("ascii", "replace")
+            if name in names and value:
+                found[name] = (value, size)
+    return found
+
+
+def anchor_loader_state(library: str | Path) -> bool:
+    """Give pythonfmu 0.7's interpreter-state holder in a loaded FMU library one reference that is never
+    released, so that the process exits without corrupting its heap. Returns whether it was added now.
+
+    The library keeps its ``PyState`` in a global ``std::shared_ptr`` whose only owner is that global (its
+    instances do not hold a copy). glibc keeps the library loaded until exit (it has unique C++ symbols),
+    and at exit the global is released twice: by its C++ destructor, and then by the library's
+    ``__attribute__((destructor))``, which assigns ``nullptr`` to the destroyed pointer. The second release
+    decrements a counter inside the freed control block, which is then a free chunk: the decrement lands
+    on a link of glibc's free lists, and a later allocation aborts with "corrupted double-linked list"
+    (exit status 134). With one more reference, the destructor only drops it to one and the assignment
+    releases the last one, on a live block. Nothing is done unless the library is loaded in this process,
+    has that symbol, and its holder is in the state described (a use and a weak count of one, the
+    object placed right after its control block).
+    """
+    path = Path(library)
+    if not sys.platform.startswith("linux") or not path.is_file():
+        return False
+    try:
+        lib = ctypes.CDLL(str(path), mode=os.RTLD_NOLOAD | os.RTLD_NOW)  # only a library already loaded
+        entry = ctypes.cast(getattr(lib, _ENTRY_SYMBOL), ctypes.c_void_p).value
+        symbols = _elf_symbols(path, {_STATE_SYMBOL, _ENTRY_SYMBOL})
+    except (OSError, AttributeError, ValueError, struct.error):
+        return False
+    if entry is None or _STATE_SYMBOL not in symbols or _ENTRY_SYMBOL not in symbols or symbols[_STATE_SYMBOL][1] != 16:
+        return False
+    base = entry - symbols[_ENTRY_SYMBOL][0]
+    if base in _ANCHORED:
+        return False
+    holder = base + symbols[_STATE_SYMBOL][0]
+    obj = ctypes.c_void_p.from_address(holder).value
+    block = ctypes.c_void_p.from_address(holder + 8).value
+    if not obj or not block or obj != block + 16:
+        return False
+    use, weak = ctypes.c_int32.from_address(block + 8), ctypes.c_int32.from_address(block + 12)
+    if use.value != 1 or weak.value != 1:
+        return False
+    use.value = 2  # the library writes its holder only while it is empty and at exit
+    _ANCHORED.add(base)
+    return True
 
 
 def hold_module_dict(namespace: dict[str, Any]) -> None:
@@ -64,6 +140,8 @@ class AtvsimSlave(Fmi2Slave):
         entry = sys.modules.get(type(self).__module__)
         if entry is not None and type(self).__module__.startswith("atvsim_fmu_"):
             hold_module_dict(vars(entry))
+        if self.resources:  # the FMU's own copy of the loader, if this instance runs in it (see anchor_loader_state)
+            anchor_loader_state(Path(self.resources).parent / "binaries" / "linux64" / f"{type(self).__name__}.so")
         self._model, x0, self._options, meta = load_resources(self.resources)
         self.description = meta.get("description") or f"atvsim model {meta.get('name') or ''}".strip()
         self.version = meta["atvsim_version"]
