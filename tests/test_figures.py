@@ -24,13 +24,15 @@ from atvsim.cli import main
 
 SRC = Path(atvsim.__file__).parent
 EXAMPLES = Path(__file__).parents[1] / "examples"
+FIT_INPUTS = Path(__file__).resolve().parent / "fit_inputs"
 VEH = atvsim.preset("paper-fig5")
 
 #: The modules that write figures (a call of `atvsim.plot.save_png`), and the test that renders each.
 WRITERS = {"cli/maneuver.py": "test_maneuver_figures", "cli/path.py": "test_path_and_simulate_figures",
            "cli/simulate.py": "test_path_and_simulate_figures", "cli/steady.py": "test_steady_figure",
            "cli/stability.py": "test_root_locus_figures", "paper/figures.py": "test_reproduce_figures_and_report",
-           "paper/soils.py": "test_soil_figures_and_report", "animate.py": "test_animation_frames_to_scale_with_a_key"}
+           "paper/soils.py": "test_soil_figures_and_report", "animate.py": "test_animation_frames_to_scale_with_a_key",
+           "cli/_fitting.py": "test_fit_figures"}
 
 
 @pytest.fixture
@@ -171,6 +173,16 @@ def test_root_locus_zooms_on_the_slow_modes():
 def test_steady_figure(saved, tmp_path, capsys):
     assert main(["steady", "--alpha", "0.2:0.8:3", "--speed", "1,2", "--plot", str(tmp_path / "s.png")]) == 0
     _clean(saved, 1)
+    capsys.readouterr()
+
+
+def test_fit_figures(saved, tmp_path, capsys):
+    """`atvsim fit --plot` (measured against fitted, residuals) and `atvsim fit-drawbar --plot`."""
+    assert main(["fit", str(FIT_INPUTS / "log.csv"), "--scenario", str(FIT_INPUTS / "scenario.toml"),
+                 "--params", "terrain.mu,terrain.f_r", "--plot", str(tmp_path / "fit.png")]) == 0
+    assert main(["fit-drawbar", str(FIT_INPUTS / "pull.csv"), "--vehicle", "paper-fig5", "--soil", "dry-sand",
+                 "--params", "phi,K", "--plot", str(tmp_path / "pull.png")]) == 0
+    _clean(saved, 2)
     capsys.readouterr()
 
 

@@ -9,6 +9,7 @@ infinite interval.
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -301,3 +302,18 @@ def test_library_errors_name_the_field():
                    atvsim.simulate(Model(VEH, FirmGround(), ThrustDrive.equal(150.0), PrescribedSteer(alpha=0.0)),
                                    1.0, x0={"v1x": 0.5}, dt=0.1), ["terrain.f_r"], columns=["v1y_m_s"], x0={"v1x": 0.5})
     assert math.isfinite(atvsim.fit(model, log, ["terrain.mu"], x0=x0, columns=["x1_m"]).std_error[0])
+
+
+def test_a_parameter_the_data_pull_onto_its_bound_has_no_interval(tmp_path, capsys):
+    """tests/fit_inputs/log.csv was simulated with mu = 0.5: bounds 0.55..0.7 hold mu on the lower bound,
+    where the gradient is not zero and the normal-theory interval means nothing."""
+    inputs = Path(__file__).resolve().parent / "fit_inputs"
+    argv = ["fit", str(inputs / "log.csv"), "--scenario", str(inputs / "scenario.toml"),
+            "--params", "terrain.mu,terrain.f_r", "--bounds", "terrain.mu=0.55:0.7"]
+    assert main(argv) == 0
+    out, err = capsys.readouterr()
+    table = pd.read_csv(pd.io.common.StringIO(out))
+    assert table.estimate[0] == pytest.approx(0.55, abs=1e-9)
+    assert np.isinf(table.std_error[0]) and np.isinf(table.ci_low[0]) and np.isinf(table.ci_high[0])
+    assert np.isfinite(table.std_error[1])
+    assert "terrain.mu = 0.55 (lower bound)" in err

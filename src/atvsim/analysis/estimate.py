@@ -183,6 +183,7 @@ class FitResult:
         x_m, x_f = self.measured[xname].to_numpy(), self.fitted[xname].to_numpy()
         for k, c in enumerate(self.columns):
             label, unit = _label_unit(c, UNITS)
+            unit = f"({unit})" if (" " in unit or "/" in unit) else unit  # 'v1x / (m/s)'
             left, right = axes[k]
             left.plot(x_m, self.measured[c], ".", ms=3, color="0.45", label="measured")
             left.plot(x_f, self.fitted[c], "-", lw=1.2, color="C0", label="fitted")
@@ -399,6 +400,7 @@ def least_squares_fit(problem: Problem, evaluate: Callable[[np.ndarray], np.ndar
     Y = values(theta)
     unc = uncertainty(J, problem.weighted(Y), theta, typical, problem.names, level=level,
                       absolute_sigma=absolute_sigma, rcond=rcond)
+    unc, notes = _at_bounds(unc, np.asarray(sol.active_mask), theta, problem)
     fitted_model, x0 = model_of(theta)
     import pandas as pd
 
@@ -411,4 +413,27 @@ def least_squares_fit(problem: Problem, evaluate: Callable[[np.ndarray], np.ndar
                      statement=unc.statement, level=level, residual_variance=unc.residual_variance,
                      n_residuals=int(problem.mask.sum()), dof=unc.dof, columns=cols, measured=measured,
                      fitted=fitted, column_scale=dict(problem.scales), success=bool(sol.status > 0),
-                     message=str(sol.message), nfev=count(), notes=problem.notes, model=fitted_model, x0=x0)
+                     message=str(sol.message), nfev=count(), notes=notes, model=fitted_model, x0=x0)
+
+
+def _at_bounds(unc: Uncertainty, active: np.ndarray, theta: np.ndarray,
+               problem: Problem) -> tuple[Uncertainty, tuple[str, ...]]:
+    """A parameter that ends on a bound (``active``: -1 lower, +1 upper, the solver's mask) has no
+    normal-theory interval: it is reported as not determined by the data (infinite interval), and a
+    note names it and its bound (the others' intervals then hold with it fixed there)."""
+    notes = problem.notes
+    hit = active != 0
+    if not hit.any():
+        return unc, notes
+    from dataclasses import replace
+
+    names = [n for n, h in zip(problem.names, hit) if h]
+    where = ", ".join(f"{n} = {theta[j]:.6g} ({'lower' if active[j] < 0 else 'upper'} bound)"
+                      for j, n in enumerate(problem.names) if hit[j])
+    note = (f"ended on a bound: {where}; the data pull it beyond the range allowed, so it has no interval "
+            "(check the model, the columns fitted and the bounds)")
+    ident = tuple(i and not h for i, h in zip(unc.identifiable, hit))
+    unc = replace(unc, std_error=np.where(hit, np.inf, unc.std_error), ci_low=np.where(hit, -np.inf, unc.ci_low),
+                  ci_high=np.where(hit, np.inf, unc.ci_high), identifiable=ident,
+                  statement=f"{', '.join(names)} ended on a bound (no interval); without it: {unc.statement}")
+    return unc, (*notes, note)

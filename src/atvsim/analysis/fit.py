@@ -297,16 +297,19 @@ def _choose_columns(model: Model, log: pd.DataFrame, columns: Sequence[str] | No
         if unknown:
             raise ConfigError(f"log: unknown column {unknown[0]!r}: not an output of this model (names as atvsim "
                               f"simulate writes them, e.g. {', '.join(sorted(known)[:6])}, ...)")
-        states = {column_name(lab) for lab in sl}
-        chosen = [c for c in present if c in states and c not in inputs]
+        bad = log.attrs.get("bad_cells", {})
+        skipped = [c for c in present if c in bad and c not in inputs]
+        if skipped:
+            notes.append(f"left out the columns with cells that are not finite numbers: {', '.join(skipped)}")
+        chosen = [c for c in present if c not in inputs and c not in bad]
         if not chosen:
-            raise ConfigError("log: no state column (x1_m, y1_m, theta1_rad, v1x_m_s ...); name the columns to fit")
+            raise ConfigError("log: no column to fit (x1_m, y1_m, theta1_rad, v1x_m_s ...); name the columns to fit")
         flat = [c for c in chosen if np.nanstd(log[c].to_numpy()) == 0]
         if flat:
             notes.append(f"left out the columns constant in the log (no spread to scale them): {', '.join(flat)}")
         chosen = [c for c in chosen if c not in flat]
         if not chosen:
-            raise ConfigError("log: every state column is constant; name the columns to fit and give their sigma")
+            raise ConfigError("log: every column is constant; name the columns to fit and give their sigma")
         return chosen, notes
     chosen = [str(c) for c in columns]
     if not chosen:
@@ -388,7 +391,8 @@ def fit(
         Bounds (None or inf for none); they must contain the start. Default: none.
     columns : sequence of str, optional
         Log columns to fit. Default: the columns ``sigma`` names if it is a mapping, else every
-        state column of the log (``x1_m``, ``v1x_m_s`` ...) that is not constant.
+        column of the log (states and outputs: ``x1_m``, ``v1x_m_s``, ``F1L_N`` ...) that is not
+        constant and holds only finite numbers.
     sigma : float or mapping of column to float, optional
         Noise standard deviation of columns, in their units (default: each column's spread).
     weights : float or mapping of column to float, optional

@@ -17,7 +17,8 @@ def register(sub: Any) -> None:
                        "v1x_m_s, F1L_N ...; a CSV of atvsim simulate is a valid log); empty cells are gaps. The "
                        "scenario's drive and steering drive the run from its initial state at t = 0. Prints the "
                        "columns parameter, estimate, std_error, ci_low, ci_high, unit and, on stderr, which "
-                       "parameters the log cannot determine. Default columns: the log's state columns that vary.")
+                       "parameters the log cannot determine. Default columns: the log's columns that "
+                       "vary (states and outputs).")
     p.add_argument("log", help="the log: CSV or Parquet")
     p.add_argument("--scenario", required=True, help="scenario TOML file: the model and its start values")
     p.add_argument("--params", required=True, help="comma-separated parameter paths (terrain.mu, vehicle.h1c, "
