@@ -317,3 +317,15 @@ def test_a_parameter_the_data_pull_onto_its_bound_has_no_interval(tmp_path, caps
     assert np.isinf(table.std_error[0]) and np.isinf(table.ci_low[0]) and np.isinf(table.ci_high[0])
     assert np.isfinite(table.std_error[1])
     assert "terrain.mu = 0.55 (lower bound)" in err
+
+
+def test_the_default_columns_include_the_outputs_of_the_log(capsys):
+    """With no --columns the fit uses every varying column, F1L_N included: on the states alone a speed
+    hold leaves f_r nearly free (it wandered to 5 and pulled mu to 0.38). tests/fit_inputs/README.md:
+    truth mu = 0.5, f_r = 0.08, one noise draw; each estimate within 4 standard errors of it."""
+    inputs = Path(__file__).resolve().parent / "fit_inputs"
+    assert main(["fit", str(inputs / "log.csv"), "--scenario", str(inputs / "scenario.toml"),
+                 "--params", "terrain.mu,terrain.f_r"]) == 0
+    table = pd.read_csv(pd.io.common.StringIO(capsys.readouterr().out))
+    assert np.all(np.isfinite(table.std_error))
+    assert (abs(table.estimate - [0.5, 0.08]) < 4 * table.std_error).all()

@@ -90,6 +90,7 @@ def read_table(measured: Any, xcol: str, *, where: str, increasing: bool) -> pd.
     if len(df) < 2:
         raise ConfigError(f"{where}: {len(df)} rows; at least 2 are needed")
     bad: dict[str, str] = {}  # per column, the first cell that is not a finite number (checked where used)
+    infinite: list[str] = []  # the columns whose only such cells are infinities (R1_m of a straight run)
     for c in df.columns:
         if df[c].dtype.kind != "f":
             k = next((k for k, x in enumerate(df[c]) if not _is_number(x)), None)
@@ -100,7 +101,9 @@ def read_table(measured: Any, xcol: str, *, where: str, increasing: bool) -> pd.
         inf = np.flatnonzero(np.isinf(df[c].to_numpy()))
         if inf.size and c not in bad:
             bad[c] = f"{where}: column {c}, row {inf[0] + 1}: {df[c].iloc[inf[0]]!r} is not finite"
+            infinite.append(c)
     df.attrs["bad_cells"] = bad
+    df.attrs["infinite_columns"] = infinite
     check_cells(df, [xcol])
     if not increasing:
         return df.reset_index(drop=True)
@@ -297,11 +300,11 @@ def _choose_columns(model: Model, log: pd.DataFrame, columns: Sequence[str] | No
         if unknown:
             raise ConfigError(f"log: unknown column {unknown[0]!r}: not an output of this model (names as atvsim "
                               f"simulate writes them, e.g. {', '.join(sorted(known)[:6])}, ...)")
-        bad = log.attrs.get("bad_cells", {})
-        skipped = [c for c in present if c in bad and c not in inputs]
+        infinite = set(log.attrs.get("infinite_columns", ()))
+        skipped = [c for c in present if c in infinite and c not in inputs]
         if skipped:
-            notes.append(f"left out the columns with cells that are not finite numbers: {', '.join(skipped)}")
-        chosen = [c for c in present if c not in inputs and c not in bad]
+            notes.append(f"left out the columns with infinite values: {', '.join(skipped)}")
+        chosen = [c for c in present if c not in inputs and c not in infinite]
         if not chosen:
             raise ConfigError("log: no column to fit (x1_m, y1_m, theta1_rad, v1x_m_s ...); name the columns to fit")
         flat = [c for c in chosen if np.nanstd(log[c].to_numpy()) == 0]
@@ -392,7 +395,7 @@ def fit(
     columns : sequence of str, optional
         Log columns to fit. Default: the columns ``sigma`` names if it is a mapping, else every
         column of the log (states and outputs: ``x1_m``, ``v1x_m_s``, ``F1L_N`` ...) that is not
-        constant and holds only finite numbers.
+        constant and has no infinite value (a ``nan`` cell in it is refused).
     sigma : float or mapping of column to float, optional
         Noise standard deviation of columns, in their units (default: each column's spread).
     weights : float or mapping of column to float, optional
