@@ -93,3 +93,84 @@ def stability_cli(out: Output, ws: Workspace) -> None:
     cmd = "atvsim stability --vehicle paper-fig5 --terrain firm --speed 0.5"
     text = ws.atvsim(*cmd.split()[1:])
     out.snippet("interop-stability-csv", "```text\n" + text.rstrip() + "\n```")
+
+
+FMU_SCRIPT = '''
+import dataclasses
+import numpy as np
+from fmpy import simulate_fmu
+import atvsim
+
+t = np.round(np.arange(0.0, 12.0 + 1e-9, 0.02), 10)
+ref = np.where((t >= 1) & (t < 4), 0.3, np.where((t >= 4) & (t < 7), -0.3, 0.0))
+signals = np.array(list(zip(t, np.full(t.size, 2.0), ref)),
+                   dtype=[("time", float), ("v_ref", float), ("alpha_ref", float)])
+r = simulate_fmu("atv.fmu", stop_time=12.0, output_interval=0.02, input=signals,
+                 output=["x1", "y1", "alpha", "M", "load_margin"])
+
+sc = atvsim.load_scenario("examples/lane-change-servo.toml")
+table = atvsim.Table(times=(0, 1, 1, 4, 4, 7, 7), values=(0, 0, 0.3, 0.3, -0.3, -0.3, 0))
+res = atvsim.simulate(sc.model(steer=dataclasses.replace(sc.steer, alpha=table)), 12.0, dt=0.02,
+                      method="ros4", rtol=sc.options.rtol, atol=sc.options.atol)
+print(repr(float(np.max(np.abs(r["y1"] - res["y1"])))), repr(float(sc.options.rtol)))
+'''
+
+
+@section("interop.fmu", ("interop.md",))
+def fmu(out: Output, ws: Workspace) -> None:
+    """The page's FMPy example, as written: export the lane-change FMU, run it in FMPy with the reference
+    angle as a signal and compare y1 with atvsim.simulate (in a second process, as a reader runs it)."""
+    (ws.path / "fmu_vs_simulate.py").write_text(FMU_SCRIPT)
+    ws.shell("atvsim fmu export examples/lane-change-servo.toml --out atv.fmu")
+    diff, rtol = (float(x) for x in ws.shell("python fmu_vs_simulate.py").split()[-2:])
+    if rtol != 1e-6:
+        raise RuntimeError(f"the page says the scenario's rtol is 1e-6; examples/lane-change-servo.toml has {rtol:g}")
+    out.num("y1_difference", diff, ".1e")
+
+
+@section("interop.animate", ("interop.md",))
+def animation(out: Output, ws: Workspace) -> None:
+    """The page's animate example: a 50 s ramp-steer run of paper-fig5 on firm ground rendered as a GIF."""
+    import atvsim
+    from atvsim.animate import animate
+
+    veh, ground = atvsim.preset("paper-fig5"), atvsim.FirmGround()
+    model = atvsim.Model(veh, ground, atvsim.SpeedHold(speed=1.0),
+                         atvsim.PrescribedSteer(alpha=atvsim.Ramp(start=0, stop=0.5, duration=10)))
+    res = atvsim.simulate(model, 50.0, method="ros4")
+    info = animate(res, str(ws.path / "run.gif"))
+    out.num("info", f"({info.frames}, ({info.size[0]}, {info.size[1]}), {info.speedup:.2f}...)")
+
+
+@section("interop.slow_mode", ("interop.md",))
+def slow_mode(out: Output, ws: Workspace) -> None:
+    """The articulation mode of straight running: the page's closed form evaluated with paper-fig5's
+    parameters (forward and backward, per m/s) and its largest relative difference from the eigenvalue of
+    the linearisation at eps = 0.005 m/s and 1 m/s (tests/test_linearize.py checks the same to 0.5 %)."""
+    import numpy as np
+
+    import atvsim
+    from atvsim.core import state as S
+
+    veh = atvsim.preset("paper-fig5")
+    ter = atvsim.FirmGround(regularisation_speed=0.005)
+    n, L = veh.front.road_wheels, veh.L1
+    rho2 = (n + 1) * L * L / (12 * (n - 1))
+    c_lon = ter.coefficients[1]
+
+    def closed(s: float) -> float:
+        a1, a2 = veh.L1H - s * c_lon * veh.hH, veh.L2H + s * c_lon * veh.hH
+        return -(a2 - a1) / (rho2 * (2 + (a1 * veh.L1H + a2 * veh.L2H) / rho2))
+
+    model = atvsim.Model(veh, ter, atvsim.ThrustDrive(), atvsim.SteerMoment(), events=())
+    ev = np.sort(np.linalg.eigvals(atvsim.linearize(model, 1.0).A).real)
+    fwd = float(ev[3])
+    pt = atvsim.OperatingPoint.straight(model, 1.0)
+    x = pt.state.copy()
+    x[S.V1X] = -1.0
+    back = atvsim.OperatingPoint(state=x, inputs={k: -v for k, v in pt.inputs.items()}, kind="straight")
+    bwd = float(np.max(np.linalg.eigvals(atvsim.linearize(model, back).A).real))
+    out.num("forward", closed(1.0), ".4f")
+    out.num("backward", -closed(-1.0), "+.4f")
+    worst = max(abs(fwd / closed(1.0) - 1), abs(bwd / -closed(-1.0) - 1))
+    out.num("agreement_pct", 100 * worst, ".1g")

@@ -77,3 +77,45 @@ def skid(out: Output, ws: Workspace) -> None:
     out.num("example.power_skid", r.power_skid_W, ".0f")
     out.num("example.torque_skid", r.max_abs_torque_skid_Nm, ".1f")
     out.num("example.slip_skid", r.mean_abs_slip_skid, ".2f")
+
+
+COMPACTION_SOILS = (("snow-us", "snow (U.S.)"), ("snow-sweden", "snow (Sweden)"), ("dry-sand", "dry sand"),
+                    ("lete-sand", "LETE sand"), ("sandy-loam", "sandy loam"), ("clayey-soil", "clayey soil"),
+                    ("heavy-clay", "heavy clay"))
+
+
+@section("terra.compaction", ("terramechanics.md",))
+def compaction(out: Output, ws: Workspace) -> None:
+    """The lateral transfer ratio e = Mx / (B W0) of paper-fig5's tightest steady turn (alpha 0.8 rad at
+    1 m/s on firm ground, simulated to steady state) and the error of the affine compaction resistance at
+    that e on each shipped soil: the exact two-track sum against the linearised one, from the core's laws."""
+    import numpy as np
+
+    import atvsim
+    from atvsim.core import terra as ct
+
+    veh = atvsim.preset("paper-fig5")
+    model = atvsim.Model(veh, atvsim.FirmGround(), atvsim.SpeedHold(speed=1.0),
+                         atvsim.PrescribedSteer(alpha=atvsim.Ramp(start=0, stop=0.8, duration=5)))
+    res = atvsim.simulate(model, 40.0, method="ros4")
+    t = np.asarray(res.time)
+    late = t >= 30.0
+    es = []
+    for unit, k in ((veh.front, "1"), (veh.rear, "2")):
+        mx = np.asarray(res["Mx" + k])[late]
+        if np.ptp(mx) > 1e-6 * max(abs(mx[-1]), 1.0):
+            raise RuntimeError(f"Mx{k} is not steady over 30-40 s: it varies by {np.ptp(mx):.3g} N m")
+        W0 = 0.5 * unit.mass * 9.81
+        es.append(abs(mx[-1]) / (veh.gauge * W0))
+    out.num("R1", float(np.asarray(res["R1"])[-1]), ".2f")
+    out.num("e_front", es[0], ".3f")
+    out.num("e_rear", es[1], ".3f")
+    e, unit = max(es), veh.front if es[0] >= es[1] else veh.rear
+    W0 = 0.5 * unit.mass * 9.81
+    L, b = unit.contact_length, unit.track_width
+    for soil, _ in COMPACTION_SOILS:
+        si = atvsim.load_soil(soil).si()
+        r0, rp, _ = ct.compaction_linearised(W0, L, b, si.k_c, si.k_phi, si.n)
+        exact = sum(ct.compaction_resistance(W0 * (1 + s * e), L, b, si.k_c, si.k_phi, si.n)[0] for s in (1, -1))
+        pct = 100 * (exact - 2 * r0) / (2 * r0)
+        out.num(f"err.{soil}", pct, ".0f" if pct >= 99.5 else ".2g")
