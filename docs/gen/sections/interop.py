@@ -140,6 +140,9 @@ def animation(out: Output, ws: Workspace) -> None:
     res = atvsim.simulate(model, 50.0, method="ros4")
     info = animate(res, str(ws.path / "run.gif"))
     out.num("info", f"({info.frames}, ({info.size[0]}, {info.size[1]}), {info.speedup:.2f}...)")
+    out.num("frames", info.frames, ".0f")
+    out.num("speedup", info.speedup, ".1f")
+    out.num("seconds", info.frames / info.fps, ".0f")
 
 
 @section("interop.slow_mode", ("interop.md",))
@@ -174,3 +177,63 @@ def slow_mode(out: Output, ws: Workspace) -> None:
     out.num("backward", -closed(-1.0), "+.4f")
     worst = max(abs(fwd / closed(1.0) - 1), abs(bwd / -closed(-1.0) - 1))
     out.num("agreement_pct", 100 * worst, ".1g")
+
+
+def _central(f, x, h):  # type: ignore[no-untyped-def]
+    import numpy as np
+
+    n = x.shape[0]
+    J = np.zeros((n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = h * max(1.0, abs(x[j]))
+        J[:, j] = (f(x + e) - f(x - e)) / (2 * e[j])
+    return J
+
+
+def _e2(x: float) -> str:
+    mant, exp = f"{x:.1e}".split("e")
+    return f"{mant}e{int(exp)}"
+
+
+@section("interop.jacobian", ("interop.md",))
+def jacobian(out: Output, ws: Workspace) -> None:
+    """Central differences (and their Richardson extrapolation) of Model.rhs against the complex-step A at a
+    steady turn (paper-fig5, alpha 0.4 rad, 1 m/s), as benchmarks/bench_interop.py part 1. A cell shows the
+    ratio to the row above (a halved step) when it is within a factor 2 of the order's (4 central, 16
+    Richardson), and
+    "rounding" (below 1e-6) or "not converging" when the error falls by less than half the order predicts."""
+    import numpy as np
+
+    import atvsim
+    from atvsim.analysis.linearize import OperatingPoint, model_jacobians
+    from atvsim.sim.stepper import constant_inputs
+
+    veh = atvsim.preset("paper-fig5")
+    steps = (4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1e-6)
+    cols = []
+    for ter, richardson in ((atvsim.FirmGround(), False), (atvsim.SoftGround(), False), (atvsim.SoftGround(), True)):
+        model = atvsim.Model(veh, ter, atvsim.ThrustDrive(), atvsim.SteerMoment(), events=())
+        pt = OperatingPoint.steady_turn(model, 0.4, 1.0)
+        A = model_jacobians(model, pt)[0]
+        cm, _ = constant_inputs(model, pt.inputs)
+        f = lambda x, cm=cm: cm.rhs(0.0, x)  # noqa: E731
+        order = 4 if richardson else 2
+        cells, prev = [], None
+        for h in steps:
+            J = _central(f, pt.state, h)
+            if richardson:
+                J = (4 * _central(f, pt.state, h / 2) - J) / 3
+            e = float(np.max(np.abs(J - A)) / np.max(np.abs(A)))
+            text = _e2(e)
+            if prev is not None:
+                expected, drop = (prev[0] / h) ** order, prev[1] / e
+                if drop < expected / 2:
+                    text += " (rounding)" if e < 1e-6 else " (not converging)"
+                elif drop <= 2 * expected and prev[0] == 2 * h:
+                    text += f" (x{drop:.1f})"
+            cells.append(text)
+            prev = (h, e)
+        cols.append(cells)
+    rows = [[_e2(h).replace(".0e", "e"), *(c[k] for c in cols)] for k, h in enumerate(steps)]
+    out.snippet("interop-jacobian", md_table(["step h", "central, firm", "central, soft", "Richardson, soft"], rows))

@@ -119,3 +119,123 @@ def compaction(out: Output, ws: Workspace) -> None:
         exact = sum(ct.compaction_resistance(W0 * (1 + s * e), L, b, si.k_c, si.k_phi, si.n)[0] for s in (1, -1))
         pct = 100 * (exact - 2 * r0) / (2 * r0)
         out.num(f"err.{soil}", pct, ".0f" if pct >= 99.5 else ".2g")
+
+
+QUAD_L, QUAD_B = 0.5, 0.45  # the seed paper's unit: contact length and gauge, m
+QUAD_ORDERS = (3, 4, 6, 8, 10, 12, 16, 24)
+
+
+def _rule(n: int):  # type: ignore[no-untyped-def]
+    import numpy as np
+
+    from atvsim.core import terra as ct
+
+    s, ws = np.empty(n), np.empty(n)
+    ct.contact_rule(n, s, ws)
+    return s, ws
+
+
+def _state_set(kind: str, n: int = 400, seed: int = 1):  # type: ignore[no-untyped-def]
+    """The states of benchmarks/study_terra.py: (v_t, v_x, v_y, w, y, K) of one track."""
+    import numpy as np
+
+    L, B = QUAD_L, QUAD_B
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        if kind == "stress":
+            K = L * 10 ** rng.uniform(-2.3, -0.7)
+            w, vy, vx = rng.uniform(-2, 2), rng.uniform(-0.3, 0.3), rng.uniform(0.2, 1.5)
+            i = rng.uniform(-0.3, 0.95)
+        else:
+            K = rng.uniform(0.006, 0.03)
+            vx = rng.uniform(0.3, 1.5)
+            w = vx * rng.uniform(-0.7, 0.7)
+            vy = rng.uniform(-0.25, 0.25) * abs(w)
+            i = rng.uniform(-0.2, 0.9)
+        y = rng.choice([-1.0, 1.0]) * B / 2
+        vt = (vx - w * y) / (1 - i)
+        if rng.uniform() < 0.15:
+            vt = vx - w * y
+        if rng.uniform() < 0.05:
+            vt = -vt
+        if rng.uniform() < 0.1:
+            w = vy = 0.0
+        out.append((vt, vx, vy, w, y, K))
+    return np.array(out)
+
+
+def _e1(x: float) -> str:
+    """Two significant digits in exponent form without a padded exponent (3.5e-2, 1.5e-11)."""
+    mant, exp = f"{x:.1e}".split("e")
+    return f"{mant}e{int(exp)}"
+
+
+@section("terra.quadrature", ("terramechanics.md",))
+def quadrature(out: Output, ws: Workspace) -> None:
+    """The quadrature error table (as benchmarks/study_terra.py): the largest error over 400 states of the
+    body-axes shear moments at each order against order 64, F_x, F_y relative to L and M_z to L^2 / 2."""
+    import numpy as np
+
+    from atvsim.core import terra as ct
+
+    scale = np.array([QUAD_L, QUAD_L, QUAD_L * QUAD_L / 2])
+
+    def moments(states, n):  # type: ignore[no-untyped-def]
+        s, w8 = _rule(n)
+        return np.array([ct.shear_moments(ct.SHEAR_BODY, QUAD_L, *row, s, w8)[:3] for row in states])
+
+    rows = []
+    for kind, label in (("atv", "seed paper's unit, shipped soils' K (6-30 mm), R >= 1.4 m"),
+                        ("stress", "stress set: K/L 0.005-0.2, yaw to 2 rad/s")):
+        st = _state_set(kind)
+        ref = moments(st, 64)
+        res = {n: moments(st, n) for n in QUAD_ORDERS}
+        err = {n: float(np.max(np.abs(r - ref) / scale)) for n, r in res.items()}
+        rows.append([label, *(_e1(err[n]) for n in QUAD_ORDERS)])
+        if kind == "atv":
+            out.num("atv.halving", float(np.max(np.abs(res[12] - res[6]) / scale)), ".1e")
+            out.num("atv.doubling", float(np.max(np.abs(res[24] - res[12]) / scale)), ".1e")
+        else:
+            out.num("stress.halving_16", float(np.max(np.abs(res[16] - res[8]) / scale)), ".1e")
+    out.snippet("terra-quadrature", md_table(["order", *(str(n) for n in QUAD_ORDERS)], rows))
+
+
+@section("terra.shear_axes", ("terramechanics.md",))
+def shear_axes(out: Output, ws: Workspace) -> None:
+    """Body-axes against ground-fixed shear for paper-fig5's front unit in steady turns at 1 m/s (as
+    benchmarks/study_terra.py): the largest difference over both tracks, the three components and two slip
+    pairs, relative to the track's largest shear force."""
+    import math
+
+    import numpy as np
+
+    import atvsim
+    from atvsim.core import terra as ct
+
+    L, B = QUAD_L, QUAD_B
+    veh = atvsim.preset("paper-fig5")
+    s, w8 = _rule(ct.DEFAULT_ORDER)
+    m, g, nw, bw = veh.m1, 9.80665, float(veh.n1), 0.10
+    soils = ("dry-sand", "lete-sand", "clayey-soil")
+    rows = []
+    for alpha in (0.2, 0.5, 0.8):
+        r1 = (veh.L1H * math.cos(alpha) + veh.L2H) / math.sin(alpha)  # no side slip, steady
+        w = 1.0 / r1
+        cells, turn = [], 0.0
+        for name in soils:
+            si = atvsim.load_soil(name).si()
+            fmax = bw * L * si.c + 0.5 * m * g * si.tan_phi
+            worst = 0.0
+            for slips in ((0.05, -0.05), (0.3, 0.0)):
+                for side, i in ((-1.0, slips[0]), (1.0, slips[1])):  # right = outside in a left turn
+                    vt = (1.0 - w * side * B / 2) / (1 - i)
+                    f = [ct.track_shear_affine(ct.PRESSURE_UNIFORM, form, m, g, L, nw, B, bw, si.c, si.tan_phi,
+                                               si.K, vt, 1.0, 0.0, w, side, s, w8) for form in (ct.SHEAR_BODY, ct.SHEAR_GROUND)]
+                    d = np.abs(np.array(f[0][:3]) - np.array(f[1][:3])) / np.array([fmax, fmax, fmax * L / 2])
+                    worst = max(worst, float(d.max()))
+                    turn = max(turn, abs(w * L / vt))
+            cells.append(f"{100 * worst:#.2g} %")
+        rows.append([f"{alpha:g}", f"{r1:.2f}", f"{turn:.2f}", *cells])
+    out.snippet("terra-shear-axes", md_table(["alpha (rad)", "R1 (m)", "w L / v_t", "dry sand", "LETE sand",
+                                              "clayey soil"], rows))
