@@ -211,7 +211,7 @@ def jacobian(out: Output, ws: Workspace) -> None:
 
     veh = atvsim.preset("paper-fig5")
     steps = (4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1e-6)
-    cols = []
+    cols, kept = [], {}
     for ter, richardson in ((atvsim.FirmGround(), False), (atvsim.SoftGround(), False), (atvsim.SoftGround(), True)):
         model = atvsim.Model(veh, ter, atvsim.ThrustDrive(), atvsim.SteerMoment(), events=())
         pt = OperatingPoint.steady_turn(model, 0.4, 1.0)
@@ -225,6 +225,8 @@ def jacobian(out: Output, ws: Workspace) -> None:
             if richardson:
                 J = (4 * _central(f, pt.state, h / 2) - J) / 3
             e = float(np.max(np.abs(J - A)) / np.max(np.abs(A)))
+            if richardson:
+                kept[h] = J
             text = _e2(e)
             if prev is not None:
                 expected, drop = (prev[0] / h) ** order, prev[1] / e
@@ -235,5 +237,8 @@ def jacobian(out: Output, ws: Workspace) -> None:
             cells.append(text)
             prev = (h, e)
         cols.append(cells)
+    scale = float(np.max(np.abs(A)))
+    out.num("richardson_error", float(np.max(np.abs(kept[5e-4] - A)) / scale), ".1e")
+    out.num("richardson_halving", float(np.max(np.abs(kept[5e-4] - kept[2.5e-4])) / scale), ".1e")
     rows = [[_e2(h).replace(".0e", "e"), *(c[k] for c in cols)] for k, h in enumerate(steps)]
     out.snippet("interop-jacobian", md_table(["step h", "central, firm", "central, soft", "Richardson, soft"], rows))
