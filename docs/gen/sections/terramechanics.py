@@ -239,3 +239,43 @@ def shear_axes(out: Output, ws: Workspace) -> None:
         rows.append([f"{alpha:g}", f"{r1:.2f}", f"{turn:.2f}", *cells])
     out.snippet("terra-shear-axes", md_table(["alpha (rad)", "R1 (m)", "w L / v_t", "dry sand", "LETE sand",
                                               "clayey soil"], rows))
+
+
+@section("terra.k_to_zero", ("terramechanics.md",))
+def k_to_zero(out: Output, ws: Workspace) -> None:
+    """K -> 0 with c = 0, tan(phi) = mu, belts at the track lines' speeds: the ground basis of the soil model
+    against the soft-ground Coulomb model (the state of tests/test_soil_dynamics.py), error and order."""
+    import math
+
+    import numpy as np
+
+    import atvsim
+    from atvsim.core import dynamics as cd
+    from atvsim.core import params as P
+    from atvsim.core import state as S
+    from atvsim.model.soil import Soil
+    from atvsim.sim.assembly import model_array
+
+    veh = atvsim.preset("paper-fig5")
+    mu = 0.55
+    x = np.zeros(S.N_STATE)
+    x[S.ALPHA], x[S.V1X], x[S.V1Y], x[S.W1], x[S.DALPHA] = 0.5, 1.0, -0.04, 0.45, 0.05
+    v2x, _, w2 = cd.rear_velocity(1.0, -0.04, 0.45, 0.5, 0.05, veh.L1H, veh.L2H)
+    hb = 0.5 * veh.B
+    u = np.zeros(S.N_INPUT)
+    u[S.VT1L:S.VT1L + 4] = (1.0 - 0.45 * hb, 1.0 + 0.45 * hb, v2x - w2 * hb, v2x + w2 * hb)
+    ref = np.empty(cd.N_BASIS)
+    cd.fill_basis(model_array(veh, atvsim.SoftGround(eps_steer=mu, eps_long=0.0, regularisation_speed=1e-9)),
+                  x, u, ref)
+    errs = []
+    for K in (4e-4, 2e-4, 1e-4, 5e-5):
+        soil = Soil(n=1.0, k_c=0.0, k_phi=1000.0, c=0.0, phi=math.degrees(math.atan(mu)), K=K)
+        p = model_array(veh, atvsim.SoilGround(soil=soil, pressure="linear", order=32)).copy()
+        p[[P.COMPACTION_R0_1, P.COMPACTION_SLOPE1, P.COMPACTION_R0_2, P.COMPACTION_SLOPE2]] = 0.0  # shear only
+        got = np.empty(cd.N_BASIS)
+        cd.fill_basis(p, x, u, got)
+        errs.append(float(np.abs(got[:18] - ref[:18]).max() / np.abs(ref[:18]).max()))
+    orders = [math.log2(errs[k] / errs[k + 1]) for k in range(3)]
+    out.num("errors", ", ".join(f"{100 * e:#.2g}" for e in errs))
+    out.num("order_min", min(orders), ".2f")
+    out.num("order_max", max(orders), ".2f")
