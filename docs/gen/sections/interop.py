@@ -93,3 +93,152 @@ def stability_cli(out: Output, ws: Workspace) -> None:
     cmd = "atvsim stability --vehicle paper-fig5 --terrain firm --speed 0.5"
     text = ws.atvsim(*cmd.split()[1:])
     out.snippet("interop-stability-csv", "```text\n" + text.rstrip() + "\n```")
+
+
+FMU_SCRIPT = '''
+import dataclasses
+import numpy as np
+from fmpy import simulate_fmu
+import atvsim
+
+t = np.round(np.arange(0.0, 12.0 + 1e-9, 0.02), 10)
+ref = np.where((t >= 1) & (t < 4), 0.3, np.where((t >= 4) & (t < 7), -0.3, 0.0))
+signals = np.array(list(zip(t, np.full(t.size, 2.0), ref)),
+                   dtype=[("time", float), ("v_ref", float), ("alpha_ref", float)])
+r = simulate_fmu("atv.fmu", stop_time=12.0, output_interval=0.02, input=signals,
+                 output=["x1", "y1", "alpha", "M", "load_margin"])
+
+sc = atvsim.load_scenario("examples/lane-change-servo.toml")
+table = atvsim.Table(times=(0, 1, 1, 4, 4, 7, 7), values=(0, 0, 0.3, 0.3, -0.3, -0.3, 0))
+res = atvsim.simulate(sc.model(steer=dataclasses.replace(sc.steer, alpha=table)), 12.0, dt=0.02,
+                      method="ros4", rtol=sc.options.rtol, atol=sc.options.atol)
+print(repr(float(np.max(np.abs(r["y1"] - res["y1"])))), repr(float(sc.options.rtol)))
+'''
+
+
+@section("interop.fmu", ("interop.md",))
+def fmu(out: Output, ws: Workspace) -> None:
+    """The page's FMPy example, as written: export the lane-change FMU, run it in FMPy with the reference
+    angle as a signal and compare y1 with atvsim.simulate (in a second process, as a reader runs it)."""
+    (ws.path / "fmu_vs_simulate.py").write_text(FMU_SCRIPT)
+    ws.shell("atvsim fmu export examples/lane-change-servo.toml --out atv.fmu")
+    diff, rtol = (float(x) for x in ws.shell("python fmu_vs_simulate.py").split()[-2:])
+    if rtol != 1e-6:
+        raise RuntimeError(f"the page says the scenario's rtol is 1e-6; examples/lane-change-servo.toml has {rtol:g}")
+    out.num("y1_difference", diff, ".1e")
+
+
+@section("interop.animate", ("interop.md",))
+def animation(out: Output, ws: Workspace) -> None:
+    """The page's animate example: a 50 s ramp-steer run of paper-fig5 on firm ground rendered as a GIF."""
+    import atvsim
+    from atvsim.animate import animate
+
+    veh, ground = atvsim.preset("paper-fig5"), atvsim.FirmGround()
+    model = atvsim.Model(veh, ground, atvsim.SpeedHold(speed=1.0),
+                         atvsim.PrescribedSteer(alpha=atvsim.Ramp(start=0, stop=0.5, duration=10)))
+    res = atvsim.simulate(model, 50.0, method="ros4")
+    info = animate(res, str(ws.path / "run.gif"))
+    out.num("info", f"({info.frames}, ({info.size[0]}, {info.size[1]}), {info.speedup:.2f}...)")
+    out.num("frames", info.frames, ".0f")
+    out.num("speedup", info.speedup, ".1f")
+    out.num("seconds", info.frames / info.fps, ".0f")
+
+
+@section("interop.slow_mode", ("interop.md",))
+def slow_mode(out: Output, ws: Workspace) -> None:
+    """The articulation mode of straight running: the page's closed form evaluated with paper-fig5's
+    parameters (forward and backward, per m/s) and its largest relative difference from the eigenvalue of
+    the linearisation at eps = 0.005 m/s and 1 m/s (tests/test_linearize.py checks the same to 0.5 %)."""
+    import numpy as np
+
+    import atvsim
+    from atvsim.core import state as S
+
+    veh = atvsim.preset("paper-fig5")
+    ter = atvsim.FirmGround(regularisation_speed=0.005)
+    n, L = veh.front.road_wheels, veh.L1
+    rho2 = (n + 1) * L * L / (12 * (n - 1))
+    c_lon = ter.coefficients[1]
+
+    def closed(s: float) -> float:
+        a1, a2 = veh.L1H - s * c_lon * veh.hH, veh.L2H + s * c_lon * veh.hH
+        return -(a2 - a1) / (rho2 * (2 + (a1 * veh.L1H + a2 * veh.L2H) / rho2))
+
+    model = atvsim.Model(veh, ter, atvsim.ThrustDrive(), atvsim.SteerMoment(), events=())
+    ev = np.sort(np.linalg.eigvals(atvsim.linearize(model, 1.0).A).real)
+    fwd = float(ev[3])
+    pt = atvsim.OperatingPoint.straight(model, 1.0)
+    x = pt.state.copy()
+    x[S.V1X] = -1.0
+    back = atvsim.OperatingPoint(state=x, inputs={k: -v for k, v in pt.inputs.items()}, kind="straight")
+    bwd = float(np.max(np.linalg.eigvals(atvsim.linearize(model, back).A).real))
+    out.num("forward", closed(1.0), ".4f")
+    out.num("backward", -closed(-1.0), "+.4f")
+    worst = max(abs(fwd / closed(1.0) - 1), abs(bwd / -closed(-1.0) - 1))
+    out.num("agreement_pct", 100 * worst, ".1g")
+
+
+def _central(f, x, h):  # type: ignore[no-untyped-def]
+    import numpy as np
+
+    n = x.shape[0]
+    J = np.zeros((n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = h * max(1.0, abs(x[j]))
+        J[:, j] = (f(x + e) - f(x - e)) / (2 * e[j])
+    return J
+
+
+def _e2(x: float) -> str:
+    mant, exp = f"{x:.1e}".split("e")
+    return f"{mant}e{int(exp)}"
+
+
+@section("interop.jacobian", ("interop.md",))
+def jacobian(out: Output, ws: Workspace) -> None:
+    """Central differences (and their Richardson extrapolation) of Model.rhs against the complex-step A at a
+    steady turn (paper-fig5, alpha 0.4 rad, 1 m/s), as benchmarks/bench_interop.py part 1. A cell shows the
+    ratio to the row above (a halved step) when it is within a factor 2 of the order's (4 central, 16
+    Richardson), and
+    "rounding" (below 1e-6) or "not converging" when the error falls by less than half the order predicts."""
+    import numpy as np
+
+    import atvsim
+    from atvsim.analysis.linearize import OperatingPoint, model_jacobians
+    from atvsim.sim.stepper import constant_inputs
+
+    veh = atvsim.preset("paper-fig5")
+    steps = (4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1e-6)
+    cols, kept = [], {}
+    for ter, richardson in ((atvsim.FirmGround(), False), (atvsim.SoftGround(), False), (atvsim.SoftGround(), True)):
+        model = atvsim.Model(veh, ter, atvsim.ThrustDrive(), atvsim.SteerMoment(), events=())
+        pt = OperatingPoint.steady_turn(model, 0.4, 1.0)
+        A = model_jacobians(model, pt)[0]
+        cm, _ = constant_inputs(model, pt.inputs)
+        f = lambda x, cm=cm: cm.rhs(0.0, x)  # noqa: E731
+        order = 4 if richardson else 2
+        cells, prev = [], None
+        for h in steps:
+            J = _central(f, pt.state, h)
+            if richardson:
+                J = (4 * _central(f, pt.state, h / 2) - J) / 3
+            e = float(np.max(np.abs(J - A)) / np.max(np.abs(A)))
+            if richardson:
+                kept[h] = J
+            text = _e2(e)
+            if prev is not None:
+                expected, drop = (prev[0] / h) ** order, prev[1] / e
+                if drop < expected / 2:
+                    text += " (rounding)" if e < 1e-6 else " (not converging)"
+                elif drop <= 2 * expected and prev[0] == 2 * h:
+                    text += f" (x{drop:.1f})"
+            cells.append(text)
+            prev = (h, e)
+        cols.append(cells)
+    scale = float(np.max(np.abs(A)))
+    out.num("richardson_error", float(np.max(np.abs(kept[5e-4] - A)) / scale), ".1e")
+    out.num("richardson_halving", float(np.max(np.abs(kept[5e-4] - kept[2.5e-4])) / scale), ".1e")
+    rows = [[_e2(h).replace(".0e", "e"), *(c[k] for c in cols)] for k, h in enumerate(steps)]
+    out.snippet("interop-jacobian", md_table(["step h", "central, firm", "central, soft", "Richardson, soft"], rows))
