@@ -390,7 +390,8 @@ track slips at the end {', '.join(f"{last[f'slip_{t}']:.3f}" for t in ("1L", "1R
 - No bulldozing at the track sides in a turn, no grouser effect, no multi-pass compaction.
 - The shear state of the soil is quasi-steady (the current velocities held over each element's contact time).
 - The compaction resistance is linearised about the static track load (error a (a - 1) e^2 / 2 of the two-track
-  sum, a = (n+1)/n, e the lateral transfer ratio; below 3 % here except on heavy clay).
+  sum, a = (n+1)/n, e the lateral transfer ratio; it grows as e^2 and reaches several percent in the paper vehicle's
+  tightest turns: the documentation's terramechanics page, "Affine in the load moments", gives it per soil).
 - The track geometry (width, sprocket radius, rotary inertia) of the paper's vehicle is assumed: the paper gives none.
 """
 
