@@ -121,48 +121,24 @@ def compaction(out: Output, ws: Workspace) -> None:
         out.num(f"err.{soil}", pct, ".0f" if pct >= 99.5 else ".2g")
 
 
-QUAD_L, QUAD_B = 0.5, 0.45  # the seed paper's unit: contact length and gauge, m
 QUAD_ORDERS = (3, 4, 6, 8, 10, 12, 16, 24)
 
 
-def _rule(n: int):  # type: ignore[no-untyped-def]
-    import numpy as np
+def _study():  # type: ignore[no-untyped-def]
+    """benchmarks/study_terra.py as a module: its unit (L, B), contact rule and state sets, used as they are
+    (its own compiled kernel compiles only when called, and the sections here call the core's functions)."""
+    import importlib.util
+    import sys
+    from pathlib import Path
 
-    from atvsim.core import terra as ct
-
-    s, ws = np.empty(n), np.empty(n)
-    ct.contact_rule(n, s, ws)
-    return s, ws
-
-
-def _state_set(kind: str, n: int = 400, seed: int = 1):  # type: ignore[no-untyped-def]
-    """The states of benchmarks/study_terra.py: (v_t, v_x, v_y, w, y, K) of one track."""
-    import numpy as np
-
-    L, B = QUAD_L, QUAD_B
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(n):
-        if kind == "stress":
-            K = L * 10 ** rng.uniform(-2.3, -0.7)
-            w, vy, vx = rng.uniform(-2, 2), rng.uniform(-0.3, 0.3), rng.uniform(0.2, 1.5)
-            i = rng.uniform(-0.3, 0.95)
-        else:
-            K = rng.uniform(0.006, 0.03)
-            vx = rng.uniform(0.3, 1.5)
-            w = vx * rng.uniform(-0.7, 0.7)
-            vy = rng.uniform(-0.25, 0.25) * abs(w)
-            i = rng.uniform(-0.2, 0.9)
-        y = rng.choice([-1.0, 1.0]) * B / 2
-        vt = (vx - w * y) / (1 - i)
-        if rng.uniform() < 0.15:
-            vt = vx - w * y
-        if rng.uniform() < 0.05:
-            vt = -vt
-        if rng.uniform() < 0.1:
-            w = vy = 0.0
-        out.append((vt, vx, vy, w, y, K))
-    return np.array(out)
+    name = "atvsim_study_terra"
+    if name not in sys.modules:
+        path = Path(__file__).resolve().parents[3] / "benchmarks" / "study_terra.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+    return sys.modules[name]
 
 
 def _e1(x: float) -> str:
@@ -179,16 +155,17 @@ def quadrature(out: Output, ws: Workspace) -> None:
 
     from atvsim.core import terra as ct
 
-    scale = np.array([QUAD_L, QUAD_L, QUAD_L * QUAD_L / 2])
+    study = _study()
+    scale = np.array([study.L, study.L, study.L * study.L / 2])
 
     def moments(states, n):  # type: ignore[no-untyped-def]
-        s, w8 = _rule(n)
-        return np.array([ct.shear_moments(ct.SHEAR_BODY, QUAD_L, *row, s, w8)[:3] for row in states])
+        s, w8 = study.rule(n)
+        return np.array([ct.shear_moments(ct.SHEAR_BODY, study.L, *row, s, w8)[:3] for row in states])
 
     rows = []
     for kind, label in (("atv", "seed paper's unit, shipped soils' K (6-30 mm), R >= 1.4 m"),
                         ("stress", "stress set: K/L 0.005-0.2, yaw to 2 rad/s")):
-        st = _state_set(kind)
+        st = study.state_set(kind)
         ref = moments(st, 64)
         res = {n: moments(st, n) for n in QUAD_ORDERS}
         err = {n: float(np.max(np.abs(r - ref) / scale)) for n, r in res.items()}
@@ -213,9 +190,10 @@ def shear_axes(out: Output, ws: Workspace) -> None:
     import atvsim
     from atvsim.core import terra as ct
 
-    L, B = QUAD_L, QUAD_B
+    study = _study()
+    L, B = study.L, study.B
     veh = atvsim.preset("paper-fig5")
-    s, w8 = _rule(ct.DEFAULT_ORDER)
+    s, w8 = study.rule(ct.DEFAULT_ORDER)
     m, g, nw, bw = veh.m1, 9.80665, float(veh.n1), 0.10
     soils = ("dry-sand", "lete-sand", "clayey-soil")
     rows = []
