@@ -177,6 +177,22 @@ def run_section(name: str, figures: bool = False) -> Output:
 # Helpers
 # --------------------------------------------------------------------------------------------------------------
 
+def benchmark(name: str) -> Any:
+    """``benchmarks/NAME.py`` as a module (imported once): sections reuse a study's states and helpers
+    instead of copying them. Importing a benchmark runs nothing; its own kernels compile only when called."""
+    import importlib.util
+
+    key = f"atvsim_benchmark_{name}"
+    if key not in sys.modules:
+        path = ROOT / "benchmarks" / f"{name}.py"
+        spec = importlib.util.spec_from_file_location(key, path)
+        assert spec is not None and spec.loader is not None, path
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[key] = module
+        spec.loader.exec_module(module)
+    return sys.modules[key]
+
+
 def read_table(path: Path) -> dict[str, str]:
     """A manoeuvre's result table (metric, value, unit, note) as {metric: value text}."""
     import csv

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from generate import Output, Workspace, md_table, section
+from generate import Output, Workspace, benchmark, md_table, section
 
 
 def _model(drive: str = "thrust", steer: str = "moment"):  # type: ignore[no-untyped-def]
@@ -179,18 +179,6 @@ def slow_mode(out: Output, ws: Workspace) -> None:
     out.num("agreement_pct", 100 * worst, ".1g")
 
 
-def _central(f, x, h):  # type: ignore[no-untyped-def]
-    import numpy as np
-
-    n = x.shape[0]
-    J = np.zeros((n, n))
-    for j in range(n):
-        e = np.zeros(n)
-        e[j] = h * max(1.0, abs(x[j]))
-        J[:, j] = (f(x + e) - f(x - e)) / (2 * e[j])
-    return J
-
-
 def _e2(x: float) -> str:
     mant, exp = f"{x:.1e}".split("e")
     return f"{mant}e{int(exp)}"
@@ -221,9 +209,9 @@ def jacobian(out: Output, ws: Workspace) -> None:
         order = 4 if richardson else 2
         cells, prev = [], None
         for h in steps:
-            J = _central(f, pt.state, h)
+            J = benchmark("bench_interop").central(f, pt.state, h)
             if richardson:
-                J = (4 * _central(f, pt.state, h / 2) - J) / 3
+                J = (4 * benchmark("bench_interop").central(f, pt.state, h / 2) - J) / 3
             e = float(np.max(np.abs(J - A)) / np.max(np.abs(A)))
             if richardson:
                 kept[h] = J

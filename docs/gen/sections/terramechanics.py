@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from generate import Output, Workspace, md_table, section
+from generate import Output, Workspace, benchmark, md_table, section
 
 DRAWBAR_SOILS = (("dry-sand", "dry sand"), ("lete-sand", "LETE sand"), ("clayey-soil", "clayey soil"),
                  ("snow-us", "snow (U.S.)"))
@@ -124,27 +124,11 @@ def compaction(out: Output, ws: Workspace) -> None:
 QUAD_ORDERS = (3, 4, 6, 8, 10, 12, 16, 24)
 
 
-def _study():  # type: ignore[no-untyped-def]
-    """benchmarks/study_terra.py as a module: its unit (L, B), contact rule and state sets, used as they are
-    (its own compiled kernel compiles only when called, and the sections here call the core's functions)."""
-    import importlib.util
-    import sys
-    from pathlib import Path
-
-    name = "atvsim_study_terra"
-    if name not in sys.modules:
-        path = Path(__file__).resolve().parents[3] / "benchmarks" / "study_terra.py"
-        spec = importlib.util.spec_from_file_location(name, path)
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module
-        spec.loader.exec_module(module)
-    return sys.modules[name]
-
-
 def _e1(x: float) -> str:
     """Two significant digits in exponent form without a padded exponent (3.5e-2, 1.5e-11)."""
     mant, exp = f"{x:.1e}".split("e")
     return f"{mant}e{int(exp)}"
+
 
 
 @section("terra.quadrature", ("terramechanics.md",))
@@ -155,7 +139,7 @@ def quadrature(out: Output, ws: Workspace) -> None:
 
     from atvsim.core import terra as ct
 
-    study = _study()
+    study = benchmark("study_terra")
     scale = np.array([study.L, study.L, study.L * study.L / 2])
 
     def moments(states, n):  # type: ignore[no-untyped-def]
@@ -190,7 +174,7 @@ def shear_axes(out: Output, ws: Workspace) -> None:
     import atvsim
     from atvsim.core import terra as ct
 
-    study = _study()
+    study = benchmark("study_terra")
     L, B = study.L, study.B
     veh = atvsim.preset("paper-fig5")
     s, w8 = study.rule(ct.DEFAULT_ORDER)
