@@ -438,6 +438,12 @@ class _TrackProfiles(DriveMode):
             pk.profile(C.OFF_TRACK_FL + k, getattr(self, name), f"drive.{name}")
 
 
+def _track_inputs(prefix: str, unit: str, what: str) -> tuple[InputSpec, ...]:
+    """The four per-track profiles of a soil drive as inputs: ``{prefix}_1L`` ... in the core's track order."""
+    return tuple(InputSpec(f"{prefix}_{tag}", unit, f"{what} of the {w} track", "drive", f, C.OFF_TRACK_FL + k)
+                 for k, (tag, w, f) in enumerate(zip(C.TRACK_TAGS, _WHERE, _TRACKS)))
+
+
 @dataclass(frozen=True, kw_only=True)
 class TrackSpeedDrive(_TrackProfiles, key="track-speed"):
     """The four belt speeds as time profiles, m/s (numbers mean constants); soil only.
@@ -452,9 +458,7 @@ class TrackSpeedDrive(_TrackProfiles, key="track-speed"):
     """
 
     core_kind: ClassVar[int] = C.DRIVE_TRACK_SPEED
-    inputs: ClassVar[tuple[InputSpec, ...]] = tuple(
-        InputSpec(f"vt_{tag}", "m/s", f"belt speed of the {w} track", "drive", f, C.OFF_TRACK_FL + k)
-        for k, (tag, w, f) in enumerate(zip(C.TRACK_TAGS, _WHERE, _TRACKS)))
+    inputs: ClassVar[tuple[InputSpec, ...]] = _track_inputs("vt", "m/s", "belt speed")
     units: ClassVar[Mapping[str, str]] = {f: "m/s" for f in _TRACKS}
     soil_use: ClassVar[str] = "TrackSpeedDrive"
 
@@ -497,9 +501,7 @@ class SprocketTorqueDrive(_TrackProfiles, key="torque"):
     """
 
     core_kind: ClassVar[int] = C.DRIVE_TORQUE
-    inputs: ClassVar[tuple[InputSpec, ...]] = tuple(
-        InputSpec(f"torque_{tag}", "N m", f"sprocket torque of the {w} track", "drive", f, C.OFF_TRACK_FL + k)
-        for k, (tag, w, f) in enumerate(zip(C.TRACK_TAGS, _WHERE, _TRACKS)))
+    inputs: ClassVar[tuple[InputSpec, ...]] = _track_inputs("torque", "N m", "sprocket torque")
     units: ClassVar[Mapping[str, str]] = {f: "N m" for f in _TRACKS}
     soil_use: ClassVar[str] = "SprocketTorqueDrive"
 

@@ -179,38 +179,24 @@ class Cylinders:
     @classmethod
     def preset(cls, name: str) -> Cylinders:
         """The steering data shipped for a vehicle preset (``presets/steering/NAME.toml``), or a TOML file."""
-        from importlib import resources
+        from . import shipped
 
-        from ..io import read_toml, resolve_input
-
-        names = sorted(f.name[:-5] for f in resources.files("atvsim.presets").joinpath("steering").iterdir()
-                       if f.name.endswith(".toml"))
-        ref = resolve_input(name, names=names, what="steering cylinders")
-        if isinstance(ref, str):
-            with resources.as_file(resources.files("atvsim.presets").joinpath(f"steering/{ref}.toml")) as p:
-                return cls.from_dict(read_toml(p), where=f"steering preset {ref}")
-        return cls.from_dict(read_toml(ref), where=str(ref))
+        return shipped.load(name, folder="steering", what="steering cylinders", label="steering preset",
+                            reader=lambda data, where: cls.from_dict(data, where=where))
 
     def pack(self, pk: ControlPacker, compressible: bool, gain: float, lock_damping: float | None) -> None:
         """Write the hardware into the steering block of the control array (`atvsim.core.artsteer`)."""
         from ..core import artsteer as AS
 
-        ap, ar = self.piston_area, self.annulus_area
         pk.set(AS.HY_MODEL, AS.HY_COMPRESSIBLE if compressible else AS.HY_INCOMPRESSIBLE)
         pk.set(AS.HY_GAIN, gain)
         pk.set(AS.HY_AX, self.front_mount[0])
         pk.set(AS.HY_AY, self.front_mount[1])
         pk.set(AS.HY_BX, self.rear_mount[0])
         pk.set(AS.HY_BY, self.rear_mount[1])
-        pk.set(AS.HY_AP, ap)
-        pk.set(AS.HY_AR, ar)
-        pk.set(AS.HY_Q, self.pump_flow)
-        pk.set(AS.HY_PR, self.relief_pressure)
-        pk.set(AS.HY_BETA, self.bulk_modulus)
-        pk.set(AS.HY_V0, self.line_volume)
-        pk.set(AS.HY_KT, self.k_return)
-        pk.set(AS.HY_KR, self.k_relief)
-        pk.set(AS.HY_ALPHA_MAX, self.articulation_limit)
+        pk.set_fields(self, {"piston_area": AS.HY_AP, "annulus_area": AS.HY_AR, "pump_flow": AS.HY_Q,
+                             "relief_pressure": AS.HY_PR, "bulk_modulus": AS.HY_BETA, "line_volume": AS.HY_V0,
+                             "k_return": AS.HY_KT, "k_relief": AS.HY_KR, "articulation_limit": AS.HY_ALPHA_MAX})
         if lock_damping is None:  # rate error M / c at the largest moment p_r D: DEFAULT_LOCK_ERROR of Q / D
             d = max(max(self.displacements(a)) for a in (-self.articulation_limit, 0.0, self.articulation_limit))
             lock_damping = self.relief_pressure * d * d / (DEFAULT_LOCK_ERROR * self.pump_flow)

@@ -72,6 +72,11 @@ class ControlPacker:
         """Write a number into header slot ``slot`` (a name of ``atvsim.core.controls``)."""
         self.head[slot] = float(value)
 
+    def set_fields(self, obj: Any, slots: dict[str, int]) -> None:
+        """Write the numeric fields of ``obj`` named by ``slots`` (field name -> header slot)."""
+        for field, slot in slots.items():
+            self.set(slot, getattr(obj, field))
+
     def profile(self, slot: int, prof: Profile, where: str = "") -> None:
         """Append a profile and store its offset in header slot ``slot``."""
         try:

@@ -18,7 +18,7 @@ from ..errors import ConfigError
 from .hydraulics import HydraulicSteer
 from .packing import ControlPacker, PackContext
 from .registry import SteerMode, steer_from_dict
-from .steering import SteerServo
+from .steering import SERVO_SLOTS, SteerServo
 
 __all__ = ["PathFollower"]
 
@@ -153,15 +153,9 @@ class PathFollower(SteerMode, key="path"):
             labels += list(AS.HYDRAULIC_OUTPUTS)
         else:
             pk.set(AS.PF_ACTUATOR, AS.PF_SERVO)
-            pk.set(C.SERVO_KP, act.kp)
-            pk.set(C.SERVO_KD, act.kd)
-            pk.set(C.SERVO_MAX_MOMENT, act.max_moment)
-            pk.set(C.SERVO_MAX_ANGLE, act.max_angle)
-        pk.set(AS.PF_ALPHA_MAX, self.articulation_limit)
-        pk.set(AS.PF_LD_MIN, self.lookahead_min)
-        pk.set(AS.PF_LD_TIME, self.lookahead_time)
-        pk.set(AS.PF_WINDOW, self.window)
-        pk.set(AS.PF_S_GAIN, self.s_gain)
+            pk.set_fields(act, SERVO_SLOTS)
+        pk.set_fields(self, {"articulation_limit": AS.PF_ALPHA_MAX, "lookahead_min": AS.PF_LD_MIN,
+                             "lookahead_time": AS.PF_LD_TIME, "window": AS.PF_WINDOW, "s_gain": AS.PF_S_GAIN})
         pk.set(AS.PF_SPEED_ON, 0.0 if self.lateral_acceleration is None else 1.0)
         pk.set(AS.PF_PREVIEW, self.preview)
         pth = self.path

@@ -23,13 +23,13 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
 
 from .. import _validate as v
 from ..errors import ConfigError
-from ..io import read_toml, resolve_input, write_text_atomic
+from . import shipped
+from ..io import write_text_atomic
 
 __all__ = ["ALIASES", "OPTIONAL_PARAMETERS", "Soil", "SoilSI", "list_soils", "load_soil", "soil_aliases", "soil_from_dict"]
 
@@ -339,8 +339,7 @@ def soil_aliases(name: str) -> list[str]:
 
 def list_soils() -> list[str]:
     """Names of the shipped soils."""
-    files = resources.files("atvsim.presets").joinpath("soils").iterdir()
-    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+    return shipped.names("soils")
 
 
 def load_soil(name_or_path: str | os.PathLike[str] | Soil) -> Soil:
@@ -351,12 +350,5 @@ def load_soil(name_or_path: str | os.PathLike[str] | Soil) -> Soil:
     """
     if isinstance(name_or_path, Soil):
         return name_or_path
-    p = resolve_input(name_or_path, names=list_soils(), what="soil", aliases=ALIASES)
-    if isinstance(p, str):
-        ref = resources.files("atvsim.presets").joinpath("soils", f"{p}.toml")
-        with resources.as_file(ref) as f:
-            return soil_from_dict(read_toml(f), where=f"soil {p}")
-    data = read_toml(p)
-    if "soil" in data and len(data) == 1:
-        data = data["soil"]
-    return soil_from_dict(data, where=str(p))
+    return shipped.load(name_or_path, folder="soils", what="soil", table="soil", aliases=ALIASES,
+                        reader=lambda data, where: soil_from_dict(data, where=where))

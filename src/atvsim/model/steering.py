@@ -31,6 +31,8 @@ __all__ = ["PrescribedSteer", "SteerMoment", "SteerServo"]
 
 #: Largest steer moment, N m (far beyond any real vehicle; it keeps every force finite).
 MAX_MOMENT = 1e8
+#: The servo's fields and their header slots (`atvsim.core.controls`), for every steering that packs a servo.
+SERVO_SLOTS = {"kp": C.SERVO_KP, "kd": C.SERVO_KD, "max_moment": C.SERVO_MAX_MOMENT, "max_angle": C.SERVO_MAX_ANGLE}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -147,8 +149,5 @@ class SteerServo(SteerMode, key="servo"):
     def pack(self, pk: ControlPacker, ctx: PackContext) -> None:
         """Write this steering into the control array."""
         pk.set(C.STEER_KIND, self.core_kind)
-        pk.set(C.SERVO_KP, self.kp)
-        pk.set(C.SERVO_KD, self.kd)
-        pk.set(C.SERVO_MAX_MOMENT, self.max_moment)
-        pk.set(C.SERVO_MAX_ANGLE, self.max_angle)
+        pk.set_fields(self, SERVO_SLOTS)
         pk.profile(C.OFF_STEER, self.alpha, "steer.alpha")

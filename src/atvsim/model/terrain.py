@@ -25,7 +25,6 @@ import json
 import math
 import os
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -39,7 +38,8 @@ from ..core import params as P
 from ..core import terra as ct
 from ..core import terradyn as td
 from ..errors import ConfigError
-from ..io import read_toml, resolve_input, write_text_atomic
+from . import shipped
+from ..io import write_text_atomic
 from .soil import OPTIONAL_PARAMETERS, Soil, load_soil, soil_from_dict
 from .vehicle import TRACK_SURFACES, Unit
 
@@ -570,18 +570,10 @@ def terrain_from_dict(data: Any, *, where: str = "terrain") -> Terrain:
 
 def list_terrain_presets() -> list[str]:
     """Names of the shipped terrain presets."""
-    files = resources.files("atvsim.presets").joinpath("terrain").iterdir()
-    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+    return shipped.names("terrain")
 
 
 def load_terrain(path_or_name: str | os.PathLike[str]) -> Terrain:
     """Load a terrain from a TOML file or a shipped preset (``firm``, ``soft``, ``paper-soft``)."""
-    p = resolve_input(path_or_name, names=list_terrain_presets(), what="terrain preset")
-    if isinstance(p, str):
-        ref = resources.files("atvsim.presets").joinpath("terrain", f"{p}.toml")
-        with resources.as_file(ref) as f:
-            return terrain_from_dict(read_toml(f), where=f"terrain preset {p}")
-    data = read_toml(p)
-    if "terrain" in data and len(data) == 1:
-        data = data["terrain"]
-    return terrain_from_dict(data, where=str(p))
+    return shipped.load(path_or_name, folder="terrain", what="terrain preset", table="terrain",
+                        reader=lambda data, where: terrain_from_dict(data, where=where))

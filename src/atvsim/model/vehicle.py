@@ -25,6 +25,7 @@ from .. import _validate as v
 from ..core import belt as cb
 from ..core import params as P
 from ..errors import ConfigError
+from . import shipped
 from ..io import read_toml, resolve_input, write_text_atomic
 
 __all__ = [
@@ -472,8 +473,7 @@ def vehicle_from_dict(data: dict[str, Any], *, where: str = "vehicle") -> Vehicl
 
 def list_presets() -> list[str]:
     """Names of the vehicle presets shipped with atvsim."""
-    files = resources.files("atvsim.presets").iterdir()
-    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+    return shipped.names()
 
 
 def preset(name: str) -> Vehicle:
