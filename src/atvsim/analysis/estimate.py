@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -43,8 +43,24 @@ DEFAULT_RCOND = 1e-3
 NULL_SHARE = 1e-2
 
 
+@dataclass(frozen=True)
+class Uncertainty:
+    """What `uncertainty` computes (the statistical part of a `FitResult`)."""
+
+    std_error: np.ndarray
+    ci_low: np.ndarray
+    ci_high: np.ndarray
+    identifiable: tuple[bool, ...]
+    covariance: np.ndarray
+    correlation: np.ndarray
+    singular_values: np.ndarray
+    statement: str
+    residual_variance: float
+    dof: int
+
+
 @dataclass(frozen=True, eq=False)
-class FitResult:
+class FitResult(Uncertainty):
     """Parameters estimated from measurements, with their uncertainty.
 
     Attributes
@@ -90,18 +106,8 @@ class FitResult:
     units: tuple[str, ...]
     start: np.ndarray
     estimate: np.ndarray
-    std_error: np.ndarray
-    ci_low: np.ndarray
-    ci_high: np.ndarray
-    identifiable: tuple[bool, ...]
-    covariance: np.ndarray
-    correlation: np.ndarray
-    singular_values: np.ndarray
-    statement: str
     level: float
-    residual_variance: float
     n_residuals: int
-    dof: int
     columns: tuple[str, ...]
     measured: pd.DataFrame
     fitted: pd.DataFrame
@@ -217,22 +223,6 @@ def solve(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable[[np.n
 
     return least_squares(residual, start, jac=jacobian, bounds=(lower, upper), method="trf", x_scale=scale,
                          xtol=tol, ftol=tol, gtol=tol, max_nfev=max_nfev)
-
-
-@dataclass(frozen=True)
-class Uncertainty:
-    """What `uncertainty` computes (the statistical part of a `FitResult`)."""
-
-    std_error: np.ndarray
-    ci_low: np.ndarray
-    ci_high: np.ndarray
-    identifiable: tuple[bool, ...]
-    covariance: np.ndarray
-    correlation: np.ndarray
-    singular_values: np.ndarray
-    statement: str
-    residual_variance: float
-    dof: int
 
 
 def uncertainty(J: np.ndarray, r: np.ndarray, estimate: np.ndarray, scale: np.ndarray, names: Sequence[str], *,
@@ -407,11 +397,9 @@ def least_squares_fit(problem: Problem, evaluate: Callable[[np.ndarray], np.ndar
     cols = problem.columns
     fitted = pd.DataFrame({problem.xname: problem.x, **{c: Y[:, k] for k, c in enumerate(cols)}})
     measured = pd.DataFrame({problem.xname: problem.x, **{c: problem.measured[:, k] for k, c in enumerate(cols)}})
-    return FitResult(names=problem.names, units=problem.units, start=problem.start, estimate=theta,
-                     std_error=unc.std_error, ci_low=unc.ci_low, ci_high=unc.ci_high, identifiable=unc.identifiable,
-                     covariance=unc.covariance, correlation=unc.correlation, singular_values=unc.singular_values,
-                     statement=unc.statement, level=level, residual_variance=unc.residual_variance,
-                     n_residuals=int(problem.mask.sum()), dof=unc.dof, columns=cols, measured=measured,
+    stats = {f.name: getattr(unc, f.name) for f in fields(Uncertainty)}
+    return FitResult(**stats, names=problem.names, units=problem.units, start=problem.start, estimate=theta,
+                     level=level, n_residuals=int(problem.mask.sum()), columns=cols, measured=measured,
                      fitted=fitted, column_scale=dict(problem.scales), success=bool(sol.status > 0),
                      message=str(sol.message), nfev=count(), notes=notes, model=fitted_model, x0=x0)
 

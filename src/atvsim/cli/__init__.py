@@ -46,6 +46,15 @@ def _say(text: str) -> None:
     print(one_line(text), file=sys.stderr)
 
 
+def _explain(exc: Exception) -> str:
+    """The one line of a bad-input error, with what the command line can do about it."""
+    if isinstance(exc, OutputExistsError):
+        return f"{exc}: pass --force to overwrite it"
+    if isinstance(exc, FileKindError):
+        return f"{exc}: {_HINTS.get(exc.kind, exc.kind)}"
+    return str(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status (0 ok, 2 bad input, 1 other failure, 130 interrupted,
     141 when the reader of the output closed the pipe, as a process killed by SIGPIPE)."""
@@ -58,14 +67,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         status = int(args.func(args))
         sys.stdout.flush()  # a closed pipe shows here, inside the handlers below, not at interpreter exit
         return status
-    except OutputExistsError as exc:
-        _say(f"atvsim {args.command}: error: {exc}: pass --force to overwrite it")
-        return 2
-    except FileKindError as exc:
-        _say(f"atvsim {args.command}: error: {exc}: {_HINTS.get(exc.kind, exc.kind)}")
-        return 2
-    except ConfigError as exc:
-        _say(f"atvsim {args.command}: error: {exc}")
+    except (OutputExistsError, FileKindError, ConfigError) as exc:
+        _say(f"atvsim {args.command}: error: {_explain(exc)}")
         return 2
     except SimulationError as exc:
         _say(f"atvsim {args.command}: simulation failed: {exc}")

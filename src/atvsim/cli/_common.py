@@ -150,6 +150,23 @@ PAPER_VEHICLE = "paper-fig5"
 #: The help of their --vehicle option (the same words in each).
 VEHICLE_HELP = ("preset name or TOML file (default paper-fig5: the seed paper's 150 kg laboratory vehicle, as in "
                 "its figures; atvsim maneuver defaults to the full-size bv206-class)")
+#: The help of a --terrain option of the steady and linear analyses.
+TERRAIN_HELP = "firm, soft, paper-soft or a terrain TOML file (default firm)"
+#: The help of a table's --format option.
+FORMAT_HELP = "csv (default) or json (docs: the JSON layout)"
+
+
+def add_vehicle_options(p: Any, *, terrain: bool = False) -> None:
+    """Add ``--vehicle`` (default `PAPER_VEHICLE`) and, with ``terrain``, ``--terrain`` (default firm) to ``p``."""
+    p.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
+    if terrain:
+        p.add_argument("--terrain", default="firm", help=TERRAIN_HELP)
+
+
+def alpha_help(example: str) -> str:
+    """The help of an --alpha grid option, with an example grid (``-0.3:0.3:3``)."""
+    return (f"START:STOP:N in rad (e.g. {example}), one angle or A1,A2,...; within the vehicle's articulation "
+            "limit (paper-fig5: 0.8 rad)")
 
 
 def grid(text: str, option: str, unit: str, *, max_count: int = 1_000_000) -> np.ndarray:

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import PAPER_VEHICLE, VEHICLE_HELP, grid, one_line, vehicle, write_table
+from ._common import FORMAT_HELP, PAPER_VEHICLE, add_vehicle_options, grid, one_line, vehicle, write_table
 
 
 def register(sub: Any) -> None:
@@ -21,7 +21,7 @@ def register(sub: Any) -> None:
                         "reported on stderr, one warning a line. With --track: one track alone (the single-track "
                         "soil-bin test), columns slip, thrust_N, compaction_resistance_N, drawbar_pull_N, sinkage_m, "
                         "tractive_efficiency.")
-    db.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
+    add_vehicle_options(db)
     db.add_argument("--soil", required=True, help="a shipped soil or one of its other names (see atvsim soils: "
                     "'loose sand', 'heavy clay', ...) or a soil TOML file")
     db.add_argument("--slip", required=True, metavar="SLIPS", help="slips 1 - v / vt, from -1 to 1: START:STOP:N, "
@@ -40,7 +40,7 @@ def register(sub: Any) -> None:
     db.add_argument("--width", type=float, metavar="M", help="with --track: track width, m")
     db.add_argument("--bulldozing", action="store_true", help="subtract Bekker's bulldozing resistance of the soil "
                     "pushed ahead of the tracks (the soil must give its unit_weight)")
-    db.add_argument("--format", choices=("csv", "json"), default="csv")
+    db.add_argument("--format", choices=("csv", "json"), default="csv", help=FORMAT_HELP)
     db.set_defaults(func=cmd_drawbar)
 
 

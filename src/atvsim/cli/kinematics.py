@@ -6,7 +6,8 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import PAPER_VEHICLE, VEHICLE_HELP, alpha_grid, check_articulation, speed_value, vehicle, write_table
+from ._common import (FORMAT_HELP, add_vehicle_options, alpha_grid, alpha_help, check_articulation, speed_value,
+                      vehicle, write_table)
 
 
 #: Why a number of the table can be infinite (JSON writes it as null and names the reason).
@@ -20,11 +21,10 @@ def register(sub: Any) -> None:
                        "Paper naming: v11 front inside, v12 front outside, v21 rear inside, v22 rear outside; "
                        "the inside track is the left one for alpha >= 0 and the right one for alpha < 0. "
                        "Radii are magnitudes, inf at alpha = 0.")
-    k.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
-    k.add_argument("--alpha", required=True, help="START:STOP:N in rad (e.g. -0.3:0.3:3), one angle or A1,A2,...; "
-                   "within the vehicle's articulation limit (paper-fig5: 0.8 rad)")
+    add_vehicle_options(k)
+    k.add_argument("--alpha", required=True, help=alpha_help("-0.3:0.3:3"))
     k.add_argument("--speed", default="1.0", help="front CG speed, m/s (default 1)")
-    k.add_argument("--format", choices=("csv", "json"), default="csv", help="csv (default) or json (docs: the JSON layout)")
+    k.add_argument("--format", choices=("csv", "json"), default="csv", help=FORMAT_HELP)
     k.set_defaults(func=cmd_kinematics)
 
 

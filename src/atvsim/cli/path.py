@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import PAPER_VEHICLE, VEHICLE_HELP, check_articulation, number, vehicle
+from ._common import add_vehicle_options, check_articulation, number, vehicle
 
 
 def register(sub: Any) -> None:
@@ -15,7 +15,7 @@ def register(sub: Any) -> None:
                         description="Integrate the no-slip path. Profiles: constant:LEVEL (or a number), "
                         "ramp:START:STOP:DURATION[:T0], step:TIME:BEFORE:AFTER, "
                         "sine:AMPLITUDE:PERIOD[:OFFSET[:PHASE]], table:FILE.csv.")
-    pa.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
+    add_vehicle_options(pa)
     pa.add_argument("--steer", required=True, help="articulation angle profile, rad (within the vehicle's "
                     "articulation limit, paper-fig5: 0.8 rad)")
     pa.add_argument("--speed", default="1.0", help="front CG speed profile, m/s (default 1)")

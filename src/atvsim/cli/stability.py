@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..model.assembly import FORMULATIONS
-from ._common import PAPER_VEHICLE, VEHICLE_HELP, check_articulation, vehicle, write_table
+from ._common import FORMAT_HELP, add_vehicle_options, check_articulation, vehicle, write_table
 
 
 def register(sub: Any) -> None:
@@ -23,8 +23,7 @@ def register(sub: Any) -> None:
                         "open-loop vehicle: track forces and steer moment held (--drive thrust --steer moment); "
                         "--steer servo closes a PD loop on the articulation, --drive speed-hold a PI loop on the "
                         "speed. See docs/interop.md.")
-    st.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
-    st.add_argument("--terrain", default="firm", help="firm, soft, paper-soft or a terrain TOML file (default firm)")
+    add_vehicle_options(st, terrain=True)
     st.add_argument("--speed", required=True, help="front forward speeds, m/s: START:STOP:N, V or V1,V2,...")
     st.add_argument("--alpha", default="0", help="articulation angle(s) of steady turns, rad: A or A1,A2 "
                     "(default 0: straight running)")
@@ -35,7 +34,7 @@ def register(sub: Any) -> None:
     st.add_argument("--kp", type=float, default=2000.0, help="servo stiffness, N m/rad (default 2000)")
     st.add_argument("--kd", type=float, default=200.0, help="servo damping, N m s/rad (default 200)")
     st.add_argument("--formulation", choices=FORMULATIONS, default="consistent")
-    st.add_argument("--format", choices=("csv", "json"), default="csv")
+    st.add_argument("--format", choices=("csv", "json"), default="csv", help=FORMAT_HELP)
     st.add_argument("--plot", help="PNG file: the eigenvalues in the complex plane, coloured and sized by speed")
     st.add_argument("--xlim", help="real-axis range of the plot, 1/s: MIN,MAX (default: the slow modes; the fast "
                     "ones are counted in a note)")

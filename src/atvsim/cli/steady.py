@@ -9,8 +9,8 @@ from typing import Any
 
 from ..errors import ConfigError
 from ..model.assembly import FORMULATIONS
-from ._common import (PAPER_VEHICLE, VEHICLE_HELP, alpha_grid, check_articulation, grid, one_line, vehicle,
-                      write_table)
+from ._common import (FORMAT_HELP, add_vehicle_options, alpha_grid, alpha_help, check_articulation, grid, one_line,
+                      vehicle, write_table)
 
 
 #: Why a number of the table can be infinite (JSON writes it as null and names the reason).
@@ -28,10 +28,8 @@ def register(sub: Any) -> None:
                         "With --soil the tracks are driven through their belts by --track-speed-rule and the "
                         "table adds the belt speeds, slips, sprocket torques and powers and the sinkages "
                         "(power = sprocket power; reason traction limit where the soil cannot carry the turn).")
-    st.add_argument("--vehicle", default=PAPER_VEHICLE, help=VEHICLE_HELP)
-    st.add_argument("--terrain", default="firm", help="firm, soft, paper-soft or a terrain TOML file (default firm)")
-    st.add_argument("--alpha", required=True, help="START:STOP:N in rad (e.g. -0.8:0.8:17), one angle or A1,A2,...; "
-                    "within the vehicle's articulation limit (paper-fig5: 0.8 rad)")
+    add_vehicle_options(st, terrain=True)
+    st.add_argument("--alpha", required=True, help=alpha_help("-0.8:0.8:17"))
     st.add_argument("--speed", default="1.0", help="front forward speed(s), m/s: V, V1,V2,... or START:STOP:N (default 1)")
     st.add_argument("--rule", default="equal", help="thrust rule: equal, or front_share=F[,differential=D]")
     st.add_argument("--soil", help="a shipped soil or one of its other names (see atvsim soils) or a soil TOML "
@@ -47,7 +45,7 @@ def register(sub: Any) -> None:
                     "geometry) or fresh (every track on fresh soil)")
     st.add_argument("--formulation", choices=FORMULATIONS, default="consistent",
                     help="consistent Newton-Euler (default) or the paper's (26)-(33) as printed")
-    st.add_argument("--format", choices=("csv", "json"), default="csv", help="csv (default) or json (docs: the JSON layout)")
+    st.add_argument("--format", choices=("csv", "json"), default="csv", help=FORMAT_HELP)
     st.add_argument("--hold", type=float, metavar="SECONDS",
                     help="check each steady state by a time run of SECONDS from it, its inputs held: adds the "
                     "columns hold_drift (largest drift of v1x, v1y, w1 (L1H + L2H), relative to the speed) and "
