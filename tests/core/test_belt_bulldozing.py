@@ -18,7 +18,8 @@ import pytest
 import atvsim
 from atvsim import ConfigError, SoilGround
 from atvsim.analysis.drawbar import COLUMNS, drawbar_curve
-from atvsim.analysis.soilsteady import SoilProblem, soil_fields, state
+from atvsim.analysis.steadybelt import SoilProblem, soil_fields
+from atvsim.analysis.steadystate import turn_state
 from atvsim.core import belt as cb
 from atvsim.model.soil import Soil, load_soil, soil_from_dict
 from atvsim.model.vehicle import Unit, load_vehicle
@@ -126,7 +127,7 @@ def test_rubber_belt_in_the_compiled_dynamics():
     veh = with_surface(VEH, track_surface="rubber-belt")
     prob = SoilProblem(veh, SoilGround(soil=soil, order=24))  # K / L = 0.012: order 24 (docs, Quadrature)
     i = 0.1
-    out = prob.outputs(state(0.0, 1.0 - i, 0.0, 0.0), [1.0] * 4)
+    out = prob.outputs(turn_state(0.0, 1.0 - i, 0.0, 0.0), [1.0] * 4)
     b, L, W = VEH.b1, VEH.L1, 0.5 * VEH.m1 * G
     ref = (b * L * soil.belt_adhesion * 1e3 + W * math.tan(math.radians(soil.belt_friction_angle))) \
         * slip_factor(soil.K, i, L)
@@ -179,7 +180,7 @@ def test_bulldozing_in_the_dynamics_resists_like_compaction():
     soil = load_soil("dry-sand")
     on = SoilProblem(VEH, SoilGround(soil=soil, bulldozing=True))
     off = SoilProblem(VEH, SoilGround(soil=soil))
-    x, vt = state(0.0, 0.9, 0.0, 0.0), [1.0] * 4
+    x, vt = turn_state(0.0, 0.9, 0.0, 0.0), [1.0] * 4
     a, c = on.outputs(x, vt), off.outputs(x, vt)
     b, L, W = VEH.b1, VEH.L1, 0.5 * VEH.m1 * G
     rb = bekker_bulldozing(b, bekker_sinkage(soil, W, b, L), soil.c, soil.phi, soil.unit_weight)
@@ -206,9 +207,9 @@ def test_sinkage_beyond_the_track_width_is_a_note_not_an_error(capsys):
 
 def test_steady_state_carries_the_sinkage_note():
     prob = SoilProblem(VEH, SoilGround(soil="snow-us"))
-    f = soil_fields(prob, state(0.0, 0.9, 0.0, 0.0), [1.0] * 4)
+    f = soil_fields(prob, turn_state(0.0, 0.9, 0.0, 0.0), [1.0] * 4)
     assert "front tracks on snow-us" in f["note"] and "rear tracks" in f["note"]
-    assert soil_fields(SoilProblem(VEH, SoilGround(soil="dry-sand")), state(0.0, 0.9, 0.0, 0.0), [1.0] * 4)["note"] == ""
+    assert soil_fields(SoilProblem(VEH, SoilGround(soil="dry-sand")), turn_state(0.0, 0.9, 0.0, 0.0), [1.0] * 4)["note"] == ""
 
 
 # ------------------------------------------------------------------------------------------ input checks

@@ -17,7 +17,7 @@ from scipy import integrate, optimize
 from atvsim import (ConfigError, FirmGround, Model, PrescribedSteer, Ramp, Slope, SoftGround, SoilGround, SpeedHold,
                     SprocketTorqueDrive, Table, ThrustDrive, TrackSpeedDrive, preset, simulate)
 from atvsim.analysis.drawbar import drawbar_curve
-from atvsim.analysis.soilsteady import BeltRule, parse_belt_rule
+from atvsim.analysis.steadybelt import BeltRule, parse_belt_rule
 from atvsim.analysis.steady import SOIL_STEADY_COLUMNS, STEADY_COLUMNS, skid_comparison, steady_sweep, steady_turn
 from atvsim.core import dynamics as cd
 from atvsim.core import outputs as co

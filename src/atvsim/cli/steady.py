@@ -76,7 +76,7 @@ def cmd_steady(args: argparse.Namespace) -> int:
     check_articulation(veh, alphas)
     rule: Any
     if args.soil:
-        from ..analysis.soilsteady import parse_belt_rule
+        from ..analysis.steadybelt import parse_belt_rule
         from ..model.terrain import SoilGround
 
         terrain: Any = SoilGround(soil=args.soil, pressure=args.pressure, ruts=args.ruts)

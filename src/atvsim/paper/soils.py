@@ -29,7 +29,7 @@ import pandas as pd
 
 from ..analysis.drawbar import drawbar_curve
 from ..analysis.path import simulate_path
-from ..analysis.soilsteady import kinematic_radii
+from ..analysis.steadybelt import kinematic_radii
 from ..analysis.steady import skid_comparison, steady_sweep
 from ..errors import ConfigError
 from ..io import check_writable, write_text_atomic

@@ -1,4 +1,4 @@
-"""Steady turning on soil: the belt speeds by a rule, slips, sprocket torques and powers.
+"""Steady turns driven through the belts (on a soil): the belt-speed rule, slips, sprocket torques and powers.
 
 On a `SoilGround` the thrust of each track is the soil's shear for its belt's
 slip, so a steady turn is set by the belt speeds. For a front-unit forward
@@ -22,8 +22,10 @@ fails with a driving track's slip running towards 1: the soil cannot carry the
 thrust), ``"diverged"``. A braking track's slip may pass -1 (its belt runs
 backwards, as the inner belts of a tight skid-steered turn do).
 
-`soil_skid_turn` turns the vehicle with the joint locked straight by a left/right
+`skid_turn` turns the vehicle with the joint locked straight by a left/right
 belt-speed difference (the left belts at one speed, the right belts at another).
+The public entry points are in `atvsim.analysis.steady`; the turns with the thrusts
+as inputs (firm and soft ground) in `atvsim.analysis.steadythrust`.
 """
 
 from __future__ import annotations
@@ -48,8 +50,10 @@ from ..model.terrain import SoilGround, sinkage_notes
 from ..model.vehicle import Vehicle
 from ..model.assembly import STANDARD_GRAVITY, Model
 from ..sim.simulation import simulate
+from .steadystate import RELAX_TIME, Residual, SteadyState, assemble, newton, turn_state
 
-__all__ = ["BeltRule", "BELT_RULES", "parse_belt_rule", "SOIL_STEADY_COLUMNS"]
+__all__ = ["BeltRule", "BELT_RULES", "parse_belt_rule", "belt_rule", "SOIL_STEADY_COLUMNS", "SoilProblem",
+           "belt_turn", "skid_turn", "soil_fields", "paper_order", "kinematic_radii"]
 
 #: Rule kinds of `BeltRule`.
 BELT_RULES = ("ratio", "kinematic", "equal-torque")
@@ -168,49 +172,8 @@ class SoilProblem:
         tab = model.output_table(np.zeros(1), np.asarray(x, dtype=float).reshape(1, -1))
         names = (*co.OUTPUT_NAMES, *model.extra_outputs)
         out = {n: float(tab["outputs"][0, i]) for i, n in enumerate(names)}
-        out["steer_moment"] = float(tab["inputs"][0, 4])
+        out["steer_moment"] = float(tab["inputs"][0, S.STEER_MOMENT])
         return out
-
-
-def state(alpha: float, speed: float, v1y: float, w: float) -> np.ndarray:
-    """The core state of a steady turn at the origin."""
-    x = np.zeros(S.N_STATE)
-    x[S.ALPHA], x[S.V1X], x[S.V1Y], x[S.W1] = alpha, speed, v1y, w
-    return x
-
-
-def newton(F: Any, y0: np.ndarray, scale: np.ndarray, tol: float, max_iter: int,
-           bounds: Any = None) -> tuple[np.ndarray, bool, int, float]:
-    """Newton's method with a forward-difference Jacobian and backtracking (``bounds(y)`` False: step too far)."""
-    y = y0.astype(float).copy()
-    r = F(y)
-    norm = float(np.linalg.norm(r))
-    for it in range(1, max_iter + 1):
-        if norm < tol:
-            return y, True, it - 1, norm
-        J = np.empty((r.size, y.size))
-        for k in range(y.size):
-            h = 1e-7 * scale[k]
-            yp = y.copy()
-            yp[k] += h
-            J[:, k] = (F(yp) - r) / h
-        try:
-            dy = np.linalg.solve(J, -r)
-        except np.linalg.LinAlgError:
-            return y, False, it, norm
-        step = 1.0
-        for _ in range(30):
-            yt = y + step * dy
-            if bounds is None or bounds(yt):
-                rt = F(yt)
-                nt = float(np.linalg.norm(rt))
-                if np.all(np.isfinite(rt)) and nt < norm * (1 - 1e-4 * step):
-                    break
-            step *= 0.5
-        else:
-            return y, False, it, norm
-        y, r, norm = yt, rt, nt
-    return y, norm < tol, max_iter, norm
 
 
 def paper_order(vals: Sequence[float], alpha: float) -> tuple[float, float, float, float]:
@@ -220,7 +183,7 @@ def paper_order(vals: Sequence[float], alpha: float) -> tuple[float, float, floa
 
 
 def soil_fields(prob: SoilProblem, x: np.ndarray, vt: Sequence[float]) -> dict[str, Any]:
-    """The soil quantities of a `atvsim.analysis.steady.SteadyState` at a solved state."""
+    """The soil quantities of a `atvsim.analysis.steadystate.SteadyState` at a solved state."""
     out = prob.outputs(x, vt)
     tags = ("1L", "1R", "2L", "2R")
     notes: list[str] = []
@@ -263,7 +226,7 @@ def relax(vehicle: Vehicle, terrain: SoilGround, alpha: float, speed: float, rul
     return np.array([res["v1y"][-1], res["w1"][-1], *vt]), lifted
 
 
-def with_soil(st: Any, fields: dict[str, Any], reason: str, converged: bool) -> Any:
+def with_soil(st: SteadyState, fields: dict[str, Any], reason: str, converged: bool) -> SteadyState:
     """A steady state with its soil quantities filled in (``fields`` from `soil_fields`)."""
     f = dict(fields)
     lm = f.pop("load_margin")
@@ -277,3 +240,110 @@ def kinematic_radii(vehicle: Vehicle, alpha: float) -> tuple[float, float]:
     """No-slip radii (R1, R2) at ``alpha``, m."""
     a, b = steady_radii(alpha, vehicle.L1H, vehicle.L2H)
     return float(a), float(b)
+
+
+def belt_rule(rule: Any) -> BeltRule:
+    """``rule`` as a `BeltRule`: None (equal belt speeds), a `BeltRule`, or its text (`parse_belt_rule`)."""
+    if rule is None:
+        return BeltRule()
+    if isinstance(rule, BeltRule):
+        return rule
+    if isinstance(rule, str):
+        return parse_belt_rule(rule)
+    raise ConfigError(f"rule = {rule!r}: on SoilGround the rule is a belt-speed rule (equal, kinematic, "
+                      "equal-torque or ratio=FL:FR:RL:RR)")
+
+
+def finish(prob: SoilProblem, alpha: float, speed: float, v1y: float, w: float, vt: Sequence[float],
+           ok: bool, it: int, res: float) -> SteadyState:
+    """The `SteadyState` at a solved (or last) iterate, with its soil quantities and its reason."""
+    x = turn_state(alpha, speed, v1y, w)
+    z, u = prob.solve(x, vt)
+    fields = soil_fields(prob, x, vt)
+    st = assemble(prob.vehicle, alpha, speed, v1y, w, fields["thrusts"], fields["steer_moment"],
+                  (float(z[S.JOINT_FX]), float(z[S.JOINT_FY])), fields["load_margin"], ok, it, res, None)
+    slip = max(fields["slips"])  # a driving track's slip tends to 1 as its thrust saturates
+    if not ok:
+        reason = "traction limit" if slip > TRACTION_LIMIT_SLIP else "diverged"
+    elif fields["load_margin"] < 0:
+        reason = "lift-off"
+    else:
+        reason = ""
+    return with_soil(st, fields, reason, reason == "")
+
+
+def belt_turn(vehicle: Vehicle, terrain: SoilGround, alpha: float, speed: float, rule: BeltRule,
+              guess: SteadyState | None, gravity: float, tol: float, max_iter: int,
+              formulation: str) -> SteadyState:
+    """The steady turn on soil continued from ``guess`` (or the no-slip turn), relaxed where Newton fails."""
+    prob = SoilProblem(vehicle, terrain, gravity, formulation)
+    mg = (vehicle.m1 + vehicle.m2) * gravity
+    L1 = vehicle.L1
+    w_kin = float(no_slip_yaw_rate(speed, alpha, 0.0, vehicle.L1H, vehicle.L2H))
+    torque = rule.kind == "equal-torque"
+    radii = np.array([vehicle.rs1, vehicle.rs1, vehicle.rs2, vehicle.rs2], dtype=float)
+    kin = BeltRule(kind="kinematic").factors(vehicle, alpha)
+    fac = np.array(rule.factors(vehicle, alpha))
+
+    def belts(y: np.ndarray) -> np.ndarray:
+        return y[2:6] if torque else y[2] * fac
+
+    def F(y: np.ndarray) -> np.ndarray:
+        x = turn_state(alpha, speed, y[0], y[1])
+        z, u = prob.solve(x, belts(y))
+        r = [z[S.DV1X], z[S.DV1Y], z[S.DW1] * L1]
+        if torque:
+            T = prob.thrusts(x, u, z) * radii
+            r += [(T[k] - T[0]) / (mg * radii[0]) for k in (1, 2, 3)]
+        return np.array(r)
+
+    seeds = []
+    if guess is not None and guess.belt_speeds is not None and guess.speed > 0:
+        w_prev = float(no_slip_yaw_rate(guess.speed, guess.alpha, 0.0, vehicle.L1H, vehicle.L2H))
+        k = w_kin / w_prev if w_prev != 0 else 1.0
+        vt_prev = np.array(guess.belt_speeds) * speed / guess.speed
+        tail = vt_prev if torque else [float(np.mean(vt_prev / np.array(rule.factors(vehicle, guess.alpha))))]
+        seeds.append(np.array([guess.v1y * k, guess.yaw_rate * k if w_prev != 0 else w_kin, *tail]))
+    seeds.append(np.array([0.0, w_kin, *(speed * 1.02 * np.array(kin) if torque else [speed * 1.02])]))
+    scale = np.ones(6 if torque else 3)
+    fallback: SteadyState | None = None
+    for y0 in seeds:
+        st = attempt(prob, F, belts, alpha, speed, y0, scale, tol, max_iter)
+        if st.converged:
+            return st
+        fallback = st if fallback is None or fallback.reason == "diverged" else fallback
+    y0r, lifted = relax(vehicle, terrain, alpha, speed, rule, gravity, formulation, RELAX_TIME)
+    if y0r is None:
+        assert fallback is not None
+        return replace(fallback, reason="lift-off") if lifted and fallback.reason == "diverged" else fallback
+    y0 = y0r if torque else np.array([y0r[0], y0r[1], float(np.mean(y0r[2:6] / fac))])
+    st = attempt(prob, F, belts, alpha, speed, y0, scale, tol, max_iter)
+    return st if st.converged or fallback is None or st.reason != "diverged" else fallback
+
+
+def attempt(prob: SoilProblem, F: Residual, belts: Any, alpha: float, speed: float, y0: np.ndarray,
+            scale: np.ndarray, tol: float, max_iter: int) -> SteadyState:
+    """Newton's method from ``y0`` (v1y, w, then the belt unknowns ``belts`` maps to four belt speeds)."""
+    try:
+        y, ok, it, res = newton(F, y0, scale, tol, max_iter)
+    except FloatingPointError:
+        y, ok, it, res = y0, False, 0, math.inf
+    return finish(prob, alpha, speed, y[0], y[1], belts(y), ok, it, res)
+
+
+def skid_turn(vehicle: Vehicle, terrain: SoilGround, radius: float, speed: float, guess: Any, gravity: float,
+              tol: float, max_iter: int) -> SteadyState:
+    """Skid steering on soil: unknowns (v1y, w, left belt speed, right belt speed)."""
+    prob = SoilProblem(vehicle, terrain, gravity)
+    L1, hb = vehicle.L1, 0.5 * vehicle.B
+
+    def belts(y: np.ndarray) -> tuple[float, float, float, float]:
+        return (y[2], y[3], y[2], y[3])
+
+    def F(y: np.ndarray) -> np.ndarray:
+        z, _ = prob.solve(turn_state(0.0, speed, y[0], y[1]), belts(y))
+        return np.array([z[S.DV1X], z[S.DV1Y], z[S.DW1] * L1, (math.hypot(speed, y[0]) - radius * y[1]) / radius])
+
+    w0 = speed / radius
+    y0 = np.array(guess if guess is not None else (0.0, w0, (speed - w0 * hb) * 1.02, (speed + w0 * hb) * 1.02))
+    return attempt(prob, F, belts, 0.0, speed, y0, np.ones(4), tol, max_iter)
