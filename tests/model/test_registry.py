@@ -10,6 +10,12 @@ at the closed-form speed ``v = P / (f_r (m1 + m2) g)``. Nothing else in the
 package names it: if `Model`, the scenario reader, `simulate`, a batch, the
 stepper, the FMU variables or the linearisation kept a list of drives of its
 own, the class would be refused there.
+
+A throw-away ground law (`IceGround`, firm ground with f_r = mu / 10) and a
+throw-away event (`SlowDown`, the core's stall event read from a speed in km/h)
+are registered the same way; the terrain and scenario readers find them by
+name, their messages list them with the package's own names, and what they give
+equals `FirmGround` and `Stall` with the same numbers bit for bit.
 """
 
 from __future__ import annotations
@@ -32,7 +38,12 @@ from atvsim.core import state as S
 from atvsim.interop.fmu import fmu_variables
 from atvsim.model.assembly import STANDARD_GRAVITY as G
 from atvsim.model.profiles import Profile
-from atvsim.model.registry import DRIVES, DriveMode, InputSpec, as_profile, drive_from_dict
+from atvsim import _validate as v
+from atvsim.core import params as P
+from atvsim.model.events import Event, LiftOff, Stall
+from atvsim.model.registry import DRIVES, EVENTS, TERRAINS, DriveMode, InputSpec, as_profile, drive_from_dict
+from atvsim.model.terrain import Terrain, terrain_from_dict
+from atvsim.sim.scenario import scenario_from_dict
 
 ROOT = Path(__file__).resolve().parents[2]
 VEH = preset("paper-fig5")
@@ -172,3 +183,133 @@ def test_the_worked_example_drive_lives_in_two_files():
     example = text[start:text.index("\n## ", start + 1)]
     shown = {m.split(":", 1)[0] for m in re.findall(r'--8<-- "([^"]+)"', example)}
     assert shown == files
+
+
+# ---------------------------------------------------------------- a ground law and an event class
+GROUND_KEY = "ice-test"
+EVENT_KEY = "slow_down_test"
+
+
+def _define_ground() -> type:
+    @dataclass(frozen=True, kw_only=True)
+    class IceGround(Terrain, key=GROUND_KEY):
+        """Firm ground (the core's firm law) with one coefficient: lateral friction mu, resistance mu / 10."""
+
+        mu: float = 0.1
+        core_kind: ClassVar[int | None] = P.TERRAIN_FIRM
+
+        @property
+        def coefficients(self) -> tuple[float, float]:
+            return self.mu, self.mu / 10
+
+    return IceGround
+
+
+def _define_event() -> type:
+    @dataclass(frozen=True, kw_only=True)
+    class SlowDown(Event, key=EVENT_KEY):
+        """The core's stall condition, its speed given in km/h in a scenario."""
+
+        speed: float = 0.01
+        after: float = 0.5
+        name: ClassVar[str] = "slow-down-test"
+        core_id: ClassVar[int] = C.EVENT_STALL
+
+        @classmethod
+        def from_scenario(cls, value: Any, where: str) -> Event | None:
+            return None if value is False else cls(speed=v.real(where, value, gt=0, unit="km/h") / 3.6)
+
+        def parameters(self) -> tuple[float, ...]:
+            return (self.speed, self.after)
+
+    return SlowDown
+
+
+@pytest.fixture
+def ice_ground() -> Iterator[type]:
+    cls = _define_ground()
+    try:
+        yield cls
+    finally:
+        TERRAINS.pop(GROUND_KEY, None)
+
+
+@pytest.fixture
+def slow_down() -> Iterator[type]:
+    cls = _define_event()
+    try:
+        yield cls
+    finally:
+        EVENTS.pop(EVENT_KEY, None)
+
+
+def _scenario(terrain: Any, events: dict[str, Any]) -> dict[str, Any]:
+    """A coasting run: no thrust from 2 m/s, straight; the motion resistance slows it down."""
+    return {"vehicle": "paper-fig5", "terrain": terrain, "t_end": 4.0, "dt": 0.5, "events": events,
+            "drive": {"kind": "thrust"}, "steer": {"mode": "prescribed", "alpha": 0.0}, "initial": {"v1x": 2.0}}
+
+
+def test_a_new_ground_law_is_registered_read_and_named_in_messages(ice_ground):
+    assert TERRAINS[GROUND_KEY] is ice_ground and ice_ground.kind == GROUND_KEY
+    ice = ice_ground(mu=0.2)
+    assert terrain_from_dict({"kind": GROUND_KEY, "mu": 0.2}) == ice
+    assert terrain_from_dict(ice.to_dict()) == ice  # the TOML layout writes the registered name
+    sc = scenario_from_dict(_scenario({"kind": GROUND_KEY, "mu": 0.2}, {}))
+    assert sc.terrain == ice
+    with pytest.raises(ConfigError) as err:  # the allowed kinds come from the registry
+        scenario_from_dict(_scenario({"kind": "no-such-ground"}, {}))
+    listed = str(err.value).split("expected one of ", 1)[1].split(", ")
+    assert {"firm", "soft", "soil", GROUND_KEY} <= set(listed)
+    with pytest.raises(ConfigError, match=f"{GROUND_KEY}.*unknown key 'f_r'"):  # its reader: its own fields
+        terrain_from_dict({"kind": GROUND_KEY, "f_r": 0.1}, where=GROUND_KEY)
+    with pytest.raises(ConfigError) as err:
+        Model(VEH, object(), PowerDrive(), PrescribedSteer(alpha=0.0))  # type: ignore[arg-type]
+    assert all(name in str(err.value) for name in ("FirmGround", "SoftGround", "SoilGround", "IceGround"))
+    with pytest.raises(ConfigError, match="key = 'firm'.*taken by FirmGround"):
+        type("Again", (Terrain,), {}, key="firm")
+
+
+def test_a_new_ground_law_runs_like_its_twin(ice_ground):
+    twin = FirmGround(mu=0.2, f_r=0.2 / 10)
+    a = scenario_from_dict(_scenario({"kind": GROUND_KEY, "mu": 0.2}, {}))
+    b = scenario_from_dict(_scenario({"kind": "firm", "mu": 0.2, "f_r": 0.2 / 10}, {}))
+    assert b.terrain == twin and np.array_equal(a.model().params, b.model().params)
+    ra, rb = a.run(), b.run()
+    assert np.array_equal(ra.states, rb.states) and np.array_equal(ra.outputs, rb.outputs)
+    g = 0.2 / 10 * G  # coasting on the resistance alone: v1x = 2 - f_r g t, closed form
+    assert ra["v1x"][-1] == pytest.approx(2.0 - g * 4.0, rel=1e-6)
+
+
+def test_a_new_event_is_registered_read_and_named_in_messages(slow_down):
+    assert EVENTS[EVENT_KEY] is slow_down
+    sc = scenario_from_dict(_scenario("firm", {EVENT_KEY: 3.6, "lift_off": False}))
+    assert sc.events == (slow_down(speed=1.0),)
+    assert scenario_from_dict(_scenario("firm", {})).events == (LiftOff(),)  # absent: not watched
+    with pytest.raises(ConfigError) as err:  # the allowed keys come from the registry
+        scenario_from_dict(_scenario("firm", {"no_such_event": True}))
+    assert all(k in str(err.value) for k in ("lift_off", "articulation_limit", "stall", EVENT_KEY))
+    with pytest.raises(ConfigError, match=f"\\[events\\].{EVENT_KEY} = -1"):  # its reader checks its value
+        scenario_from_dict(_scenario("firm", {EVENT_KEY: -1}))
+    with pytest.raises(ConfigError, match="LiftOff, ArticulationLimit, Stall, SlowDown"):
+        Model(VEH, FirmGround(), PowerDrive(), PrescribedSteer(alpha=0.0), events=(object(),))  # type: ignore
+    with pytest.raises(ConfigError, match="SlowDown and Stall are the same core event"):
+        Model(VEH, FirmGround(), PowerDrive(), PrescribedSteer(alpha=0.0), events=(Stall(), slow_down()))
+
+
+def test_a_new_event_fires_like_its_twin(slow_down):
+    a = scenario_from_dict(_scenario("firm", {EVENT_KEY: 3.6, "lift_off": False})).run()
+    b = scenario_from_dict(_scenario("firm", {"stall": 1.0, "lift_off": False})).run()
+    assert [e.name for e in a.events] == ["slow-down-test"] and [e.name for e in b.events] == ["stall"]
+    assert a.events[0].time == b.events[0].time and np.array_equal(a.states, b.states)
+    t_closed = 1.0 / (F_R * G)  # 2 m/s to 1 m/s at the deceleration f_r g of firm ground (f_r 0.06)
+    assert a.events[0].time == pytest.approx(t_closed, rel=1e-6)
+
+
+def test_a_removed_ground_law_or_event_is_refused(ice_ground, slow_down):
+    ice, ev = ice_ground(), slow_down()
+    TERRAINS.pop(GROUND_KEY)
+    EVENTS.pop(EVENT_KEY)
+    with pytest.raises(ConfigError, match=f"kind = '{GROUND_KEY}'"):
+        terrain_from_dict({"kind": GROUND_KEY})
+    with pytest.raises(ConfigError, match="is not an atvsim event"):
+        Model(VEH, ice, PowerDrive(), PrescribedSteer(alpha=0.0), events=(ev,))

@@ -28,7 +28,8 @@ from ..core import state as S
 from ..core.kinematics import no_slip_yaw_rate, rear_velocity
 from ..core.slope import normal_gravity
 from ..errors import ConfigError, SimulationError
-from .registry import DRIVES, STEERS, DriveMode, SteerMode, drive_names, steer_names
+from .registry import (DRIVES, STEERS, DriveMode, SteerMode, check_belts, check_events, drive_names, steer_names,
+                       terrain_names)
 from .events import Event, LiftOff
 from .packing import ControlPacker, PackContext
 from .profiles import Constant, Profile, Table
@@ -263,30 +264,17 @@ class Model:
         if not isinstance(vehicle, Vehicle):
             raise ConfigError(f"vehicle = {vehicle!r}: expected an atvsim.Vehicle")
         if not isinstance(terrain, Terrain):
-            raise ConfigError(f"terrain = {terrain!r}: expected an atvsim terrain (FirmGround, SoftGround, ...)")
+            raise ConfigError(f"terrain = {terrain!r}: expected an atvsim terrain ({terrain_names()}, or a Terrain "
+                              "subclass)")
         if not (isinstance(drive, DriveMode) and type(drive).key in DRIVES):
             raise ConfigError(f"drive = {v.show(drive)}: expected one of {drive_names()}")
-        belts = bool(drive.drives_belts)
-        if terrain.core_kind == P.TERRAIN_SOIL and not belts:
-            uses = [cls.soil_use for cls in DRIVES.values() if cls.soil_use]
-            raise ConfigError(f"drive = {type(drive).__name__} on SoilGround: on soil the thrust comes from the belts' "
-                              f"slip; use {', '.join(uses[:-1])} or {uses[-1]}")
-        if belts and terrain.core_kind != P.TERRAIN_SOIL:
-            raise ConfigError(f"drive = {type(drive).__name__} drives the belts: it needs a SoilGround terrain "
-                              f"(got {type(terrain).__name__}, whose thrusts are inputs)")
+        check_belts(terrain, drive)
         if not (isinstance(steer, SteerMode) and type(steer).key in STEERS):
             raise ConfigError(f"steer = {v.show(steer)}: expected one of {steer_names()}")
         if terrain.regularisation_speed <= 0:
             raise ConfigError("terrain.regularisation_speed = 0: the dynamics need a value > 0 m/s")
         evs = tuple(events)
-        seen: set[type] = set()
-        for ev in evs:
-            if not isinstance(ev, Event) or type(ev) not in _EVENT_TYPES:
-                raise ConfigError(f"events: {ev!r} is not an atvsim event "
-                                  f"({', '.join(cls.__name__ for cls in _EVENT_TYPES)})")
-            if type(ev) in seen:
-                raise ConfigError(f"events: {type(ev).__name__} given twice; give each kind once")
-            seen.add(type(ev))
+        check_events(evs)
         set_ = object.__setattr__
         set_(self, "vehicle", vehicle)
         set_(self, "terrain", terrain)
@@ -580,7 +568,6 @@ class Model:
                    self.terrain.load_margin(unit_contact(self.vehicle, 1, gn), o[idx["Mx2"]], o[idx["My2"]]))
 
 
-_EVENT_TYPES = tuple(Event.__subclasses__())
 _INPUT_LABELS = (("thrust front-left", S.T1L), ("thrust front-right", S.T1R), ("thrust rear-left", S.T2L),
                  ("thrust rear-right", S.T2R), ("steer moment", S.STEER_MOMENT), ("alpha acceleration", S.DDALPHA))
 

@@ -15,19 +15,25 @@ onto its event side (left limit vs right limit), and at the start time if
 ``g`` is already on its event side there (``direction`` -1 or +1). Within a
 step events are recorded in time order up to the first terminal one, which
 stops the run at its time.
+
+Each event class is registered under its scenario name (a key of the ``[events]``
+table, ``class Stall(Event, key="stall")``) in `atvsim.model.registry.EVENTS`, with
+its reader of that key's value (`Event.from_scenario`); the scenario reader and
+`atvsim.model.assembly.Model` take the classes from there.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from .. import _validate as v
 from ..core import controls as C
 from ..errors import ConfigError
 from .packing import ControlPacker
+from .registry import EVENTS, register
 
-__all__ = ["Event", "LiftOff", "ArticulationLimit", "Stall", "EVENTS", "event_by_id"]
+__all__ = ["Event", "LiftOff", "ArticulationLimit", "Stall", "event_by_id"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,6 +54,24 @@ class Event:
     name: ClassVar[str] = "event"
     #: Core event id (``atvsim.core.controls.EVENT_*``).
     core_id: ClassVar[int] = -1
+    #: Name in a scenario file (a key of ``[events]``; set by the registration, ``key=``).
+    key: ClassVar[str] = ""
+    #: Whether a scenario watches the event when its key is absent.
+    watched_by_default: ClassVar[bool] = False
+
+    def __init_subclass__(cls, key: str | None = None, **kw: Any) -> None:
+        super().__init_subclass__(**kw)
+        if key is not None:  # an event with a scenario name (without: a base shared by events)
+            register(EVENTS, "event", key, cls)
+            cls.key = key
+
+    @classmethod
+    def from_scenario(cls, value: Any, where: str) -> Event | None:
+        """The event from the value of its ``[events]`` key (``where`` names it): true (watched with its
+        defaults) or false (None: not watched)."""
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where} = {value!r}: expected true or false")
+        return cls() if value else None
 
     def __post_init__(self) -> None:
         if not isinstance(self.terminal, bool):
@@ -75,7 +99,7 @@ class Event:
 
 
 @dataclass(frozen=True, kw_only=True)
-class LiftOff(Event):
+class LiftOff(Event, key="lift_off"):
     """A road wheel (firm) or a track end (soft) loses ground contact: the load margin crosses ``threshold``.
 
     Parameters
@@ -87,6 +111,7 @@ class LiftOff(Event):
     threshold: float = 0.0
     name: ClassVar[str] = "lift-off"
     core_id: ClassVar[int] = C.EVENT_LIFT_OFF
+    watched_by_default: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -101,7 +126,7 @@ class LiftOff(Event):
 
 
 @dataclass(frozen=True, kw_only=True)
-class ArticulationLimit(Event):
+class ArticulationLimit(Event, key="articulation_limit"):
     """|alpha| reaches ``limit``.
 
     Parameters
@@ -119,6 +144,13 @@ class ArticulationLimit(Event):
         object.__setattr__(self, "limit", v.real("articulation_limit", self.limit, gt=0, lt=3.141592653589793,
                                                  unit="rad"))
 
+    @classmethod
+    def from_scenario(cls, value: Any, where: str) -> Event | None:
+        """From the limit (rad) or false."""
+        if value is False:
+            return None
+        return cls(limit=v.real(where, value, gt=0, lt=3.141592653589793, unit="rad (or false)"))
+
     def parameters(self) -> tuple[float, ...]:
         return (self.limit,)
 
@@ -127,7 +159,7 @@ class ArticulationLimit(Event):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Stall(Event):
+class Stall(Event, key="stall"):
     """The front unit's forward speed drops below ``speed`` after ``after`` s.
 
     Parameters
@@ -148,15 +180,18 @@ class Stall(Event):
         object.__setattr__(self, "speed", v.real("stall.speed", self.speed, ge=0, le=100, unit="m/s"))
         object.__setattr__(self, "after", v.real("stall.after", self.after, ge=0, unit="s"))
 
+    @classmethod
+    def from_scenario(cls, value: Any, where: str) -> Event | None:
+        """From the speed (m/s) or false."""
+        if value is False:
+            return None
+        return cls(speed=v.real(where, value, gt=0, unit="m/s (or false)"))
+
     def parameters(self) -> tuple[float, ...]:
         return (self.speed, self.after)
 
     def describe(self, t: float) -> str:
         return f"stall: forward speed below {self.speed:g} m/s at t = {t:.6g} s"
-
-
-#: The event classes by name.
-EVENTS: dict[str, type[Event]] = {cls.name: cls for cls in (LiftOff, ArticulationLimit, Stall)}
 
 
 def event_by_id(core_id: int) -> type[Event]:

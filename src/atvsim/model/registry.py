@@ -1,4 +1,4 @@
-"""The mode registry: every drive and steering mode, found by the name a scenario file gives it.
+"""The registry: every drive, steering mode, ground law and event class, found by the name a scenario file gives it.
 
 A drive or a steering class derives from `DriveMode` or `SteerMode` with its
 scenario name, ``class PowerDrive(DriveMode, key="power")``, and carries in
@@ -23,6 +23,19 @@ linearisation (`atvsim.analysis.linearize`) and their error messages iterate
 over `DRIVES` and `STEERS`; none of them names a mode. Deriving the class
 registers it; the package's modes are registered when `atvsim.model` is
 imported.
+
+Ground laws and event classes register the same way, in `TERRAINS` and `EVENTS`:
+``class FirmGround(Terrain, key="firm")`` (`atvsim.model.terrain`) carries its
+scenario name (``kind`` in ``[terrain]``, its ``kind``), its core code
+(``core_kind``, `atvsim.core.params` ``TERRAIN_*``; None for a Python law), its
+reader of a ``[terrain]`` table (``from_dict``) and whether its thrusts come from
+the belts (``belt_driven``); ``class Stall(Event, key="stall")``
+(`atvsim.model.events`) its scenario name (a key of ``[events]``, its ``key``),
+its core id (``core_id``, `atvsim.core.controls` ``EVENT_*``), its reader of that
+key's value (``from_scenario``) and whether a scenario watches it when the key is
+absent (``watched_by_default``). `Model`, `atvsim.model.terrain.terrain_from_dict`,
+the scenario reader (`atvsim.sim.scenario`) and their error messages iterate over
+`TERRAINS` and `EVENTS`.
 """
 
 from __future__ import annotations
@@ -38,8 +51,9 @@ from ..core import state as S
 from ..errors import ConfigError
 from .profiles import Constant, Profile, profile_from_dict
 
-__all__ = ["InputSpec", "DriveMode", "SteerMode", "DRIVES", "STEERS", "MAX_GAIN", "as_profile", "drive_names",
-           "steer_names", "drive_from_dict", "steer_from_dict"]
+__all__ = ["InputSpec", "DriveMode", "SteerMode", "DRIVES", "STEERS", "TERRAINS", "EVENTS", "MAX_GAIN",
+           "as_profile", "register", "drive_names", "steer_names", "terrain_names", "event_names", "check_belts",
+           "check_events", "drive_from_dict", "steer_from_dict"]
 
 #: Largest gain of a drive or a servo, SI units (far beyond any real vehicle; it keeps every force finite).
 MAX_GAIN = 1e10
@@ -79,6 +93,18 @@ class InputSpec:
 DRIVES: dict[str, type[DriveMode]] = {}
 #: The steering classes by scenario name (``mode`` of a ``[steer]`` table).
 STEERS: dict[str, type[SteerMode]] = {}
+#: The ground laws by scenario name (``kind`` of a ``[terrain]`` table): `atvsim.model.terrain.Terrain` classes.
+TERRAINS: dict[str, type] = {}
+#: The event classes by scenario name (a key of the ``[events]`` table): `atvsim.model.events.Event` classes.
+EVENTS: dict[str, type] = {}
+
+
+def register(reg: dict[str, Any], part: str, key: Any, cls: type) -> None:
+    """Enter ``cls`` in the registry ``reg`` under ``key``, a new non-empty name (``part`` names it in messages)."""
+    if not isinstance(key, str) or not key or key in reg:
+        taken = f" (taken by {reg[key].__name__})" if isinstance(key, str) and key in reg else ""
+        raise ConfigError(f"{part} {cls.__name__}: key = {key!r}: expected a new non-empty name{taken}")
+    reg[key] = cls
 
 
 def as_profile(name: str, value: Any) -> Profile:
@@ -109,16 +135,12 @@ class _Mode:
         super().__init_subclass__(**kw)
         if key is None:  # a base shared by modes, not a mode
             return
-        reg = cls._registry
-        if not isinstance(key, str) or not key or key in reg:
-            taken = f" (taken by {reg[key].__name__})" if isinstance(key, str) and key in reg else ""
-            raise ConfigError(f"{cls._part} {cls.__name__}: key = {key!r}: expected a new non-empty name{taken}")
         for spec in cls.inputs:
             if spec.part != cls._part:
                 raise ConfigError(f"{cls._part} {cls.__name__}: input {spec.name} is declared for part "
                                   f"{spec.part!r}")
+        register(cls._registry, cls._part, key, cls)
         cls.key = key
-        reg[key] = cls
 
     @classmethod
     def from_dict(cls, data: dict[str, Any], where: str) -> Any:
@@ -186,6 +208,45 @@ def drive_names() -> str:
 def steer_names() -> str:
     """The steering classes, for messages."""
     return ", ".join(cls.__name__ for cls in STEERS.values())
+
+
+def terrain_names() -> str:
+    """The ground-law classes, for messages (``FirmGround, SoftGround, SoilGround``)."""
+    return ", ".join(cls.__name__ for cls in TERRAINS.values())
+
+
+def event_names() -> str:
+    """The event classes, for messages (``LiftOff, ArticulationLimit, Stall``)."""
+    return ", ".join(cls.__name__ for cls in EVENTS.values())
+
+
+def check_belts(terrain: Any, drive: DriveMode) -> None:
+    """A drive through the belts on a ground law whose thrusts come from the belts (``belt_driven``), and only there."""
+    belts = bool(drive.drives_belts)
+    if terrain.belt_driven and not belts:
+        uses = [cls.soil_use for cls in DRIVES.values() if cls.soil_use]
+        raise ConfigError(f"drive = {type(drive).__name__} on {type(terrain).__name__}: on soil the thrust comes "
+                          f"from the belts' slip; use {', '.join(uses[:-1])} or {uses[-1]}")
+    if belts and not terrain.belt_driven:
+        grounds = " or ".join(cls.__name__ for cls in TERRAINS.values() if cls.belt_driven)
+        raise ConfigError(f"drive = {type(drive).__name__} drives the belts: it needs a {grounds} terrain "
+                          f"(got {type(terrain).__name__}, whose thrusts are inputs)")
+
+
+def check_events(events: tuple[Any, ...]) -> None:
+    """Every event of a registered class (`EVENTS`), each core event (``core_id``) once."""
+    seen: dict[int, type] = {}
+    for ev in events:
+        cls = type(ev)
+        if EVENTS.get(getattr(cls, "key", None)) is not cls:  # type: ignore[arg-type]
+            raise ConfigError(f"events: {ev!r} is not an atvsim event ({event_names()})")
+        other = seen.get(cls.core_id)
+        if other is cls:
+            raise ConfigError(f"events: {cls.__name__} given twice; give each kind once")
+        if other is not None:
+            raise ConfigError(f"events: {cls.__name__} and {other.__name__} are the same core event "
+                              f"(id {cls.core_id}); give one of them")
+        seen[cls.core_id] = cls
 
 
 def _from_dict(reg: Mapping[str, type[_Mode]], tag: str, data: Any, where: str) -> Any:

@@ -3,7 +3,8 @@ ground (uniform pressure, resistance coefficients), soils (Janosi-Hanamoto shear
 Bekker compaction from the belt speeds, `SoilGround`), and how to add your own.
 
 Each terrain is a frozen, keyword-only dataclass, validated at construction,
-with TOML I/O (``kind = "firm"`` or ``"soft"``). The friction law of both is
+with TOML I/O (``kind = "firm"``, ``"soft"`` or ``"soil"``: its key in the registry,
+`atvsim.model.registry.TERRAINS`). The friction law of both is
 that of `atvsim.core.ground`: lateral resistance ``c_lat dN sign(s_y)``
 against the local lateral sliding velocity and longitudinal resistance
 ``c_lon dN sign(v_x - w y)`` along the track line, with ``sign`` regularised as
@@ -12,10 +13,10 @@ against the local lateral sliding velocity and longitudinal resistance
 Adding a terrain model
 ----------------------
 Subclass `Terrain` and implement `Terrain.unit_forces` (and
-`Terrain.load_margin` if its loads are not uniform); register it with
-`register_terrain` to make it loadable from TOML. Built-in models run in
-compiled code; a user model runs in the Python reference path of
-`atvsim.simulate`.
+`Terrain.load_margin` if its loads are not uniform); give it a scenario name,
+``class Ice(Terrain, key="ice")`` (or call `register_terrain`), to make it loadable
+from TOML. Built-in models run in compiled code; a user model runs in the Python
+reference path of `atvsim.simulate`.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ from ..core import terra as ct
 from ..core import terradyn as td
 from ..errors import ConfigError
 from ..io import read_toml, resolve_input, write_text_atomic
+from .registry import TERRAINS, register
 from .soil import OPTIONAL_PARAMETERS, Soil, load_soil, soil_from_dict
 from .vehicle import TRACK_SURFACES, Unit
 
@@ -121,10 +123,24 @@ class Terrain:
     name: str = ""
     source: str = ""
 
-    #: "firm" or "soft" for built-ins; user models set their own.
+    #: name in a scenario file (``kind`` of ``[terrain]``; set by the registration, ``key=``).
     kind: ClassVar[str] = ""
-    #: core code (`atvsim.core.params.TERRAIN_FIRM` / ``TERRAIN_SOFT``), or None for a Python model.
+    #: core code (`atvsim.core.params.TERRAIN_FIRM`, ``TERRAIN_SOFT``, ``TERRAIN_SOIL``), or None for a Python model.
     core_kind: ClassVar[int | None] = None
+    #: whether the track thrusts come from the belts' slip (then the drive acts through the belts).
+    belt_driven: ClassVar[bool] = False
+
+    def __init_subclass__(cls, key: str | None = None, **kw: Any) -> None:
+        super().__init_subclass__(**kw)
+        if key is not None:  # a ground law with a scenario name (without: a base or an unnamed user model)
+            register(TERRAINS, "terrain", key, cls)
+            cls.kind = key
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any], where: str) -> Terrain:
+        """The ground law from its scenario table (``data`` without ``kind``): the fields by name."""
+        v.check_keys(where, data, {f.name for f in dataclasses.fields(cls)} | {"kind"})
+        return cls(**data)
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -186,7 +202,7 @@ class Terrain:
 
 
 @dataclass(frozen=True, kw_only=True)
-class FirmGround(Terrain):
+class FirmGround(Terrain, key="firm"):
     """Firm ground: loads concentrated under the road wheels, Coulomb friction (paper (16)-(20)).
 
     Parameters
@@ -205,7 +221,6 @@ class FirmGround(Terrain):
 
     mu: float = 0.6
     f_r: float = 0.06
-    kind: ClassVar[str] = "firm"
     core_kind: ClassVar[int | None] = P.TERRAIN_FIRM
 
     def __post_init__(self) -> None:
@@ -219,7 +234,7 @@ class FirmGround(Terrain):
 
 
 @dataclass(frozen=True, kw_only=True)
-class SoftGround(Terrain):
+class SoftGround(Terrain, key="soft"):
     """Soft ground: uniform pressure plus load transfer, resistance coefficients (paper (15), (21)-(25)).
 
     Parameters
@@ -238,7 +253,6 @@ class SoftGround(Terrain):
 
     eps_steer: float = 0.6
     eps_long: float = 0.06
-    kind: ClassVar[str] = "soft"
     core_kind: ClassVar[int | None] = P.TERRAIN_SOFT
 
     def __post_init__(self) -> None:
@@ -283,7 +297,7 @@ def ruts_code(ruts: str, passes: int) -> int:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SoilGround(Terrain):
+class SoilGround(Terrain, key="soil"):
     """A soil: each track's thrust and resistance from its belt speed (Janosi-Hanamoto, Bekker).
 
     The ground force of every track is the shear stress of the soil integrated over its
@@ -333,8 +347,8 @@ class SoilGround(Terrain):
     ruts: str = "follow"
     passes: int = 1
     bulldozing: bool = False
-    kind: ClassVar[str] = "soil"
     core_kind: ClassVar[int | None] = P.TERRAIN_SOIL
+    belt_driven: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -542,30 +556,27 @@ def sinkage_notes(soil: Soil, role: str, track_width: float, sinkage: float,
     return out
 
 
-_REGISTRY: dict[str, type[Terrain]] = {"firm": FirmGround, "soft": SoftGround, "soil": SoilGround}
-
-
 def register_terrain(kind: str, cls: type[Terrain]) -> None:
-    """Make a terrain class loadable from TOML as ``kind = "<kind>"``."""
+    """Make a terrain class loadable from TOML as ``kind = "<kind>"``, a new name (`atvsim.model.registry.TERRAINS`;
+    a class defined with ``key=``, ``class Ice(Terrain, key="ice")``, is registered already)."""
     if not (isinstance(cls, type) and issubclass(cls, Terrain)):
         raise ConfigError(f"register_terrain: {cls!r} is not a Terrain subclass")
-    _REGISTRY[v.text("kind", kind)] = cls
+    register(TERRAINS, "terrain", v.text("kind", kind), cls)
 
 
 def terrain_from_dict(data: Any, *, where: str = "terrain") -> Terrain:
-    """Build a terrain from a TOML table with a ``kind`` key."""
+    """Build a terrain from a TOML table with a ``kind`` key: one of `atvsim.model.registry.TERRAINS`, the other
+    keys as its class reads them (its ``from_dict``)."""
     if not isinstance(data, dict):
         raise ConfigError(f"{where}: expected a table with a 'kind' key, got {data!r}")
     kind = data.get("kind")
-    if not isinstance(kind, str) or kind not in _REGISTRY:
-        raise ConfigError(f"{where}.kind = {kind!r}: expected one of {', '.join(_REGISTRY)}")
-    cls = _REGISTRY[kind]
-    fields = {f.name for f in dataclasses.fields(cls)}
-    v.check_keys(where, data, fields | {"kind"})
+    if not isinstance(kind, str) or kind not in TERRAINS:
+        raise ConfigError(f"{where}.kind = {kind!r}: expected one of {', '.join(TERRAINS)}")
     try:
-        return cls(**{k: val for k, val in data.items() if k != "kind"})
+        return TERRAINS[kind].from_dict({k: val for k, val in data.items() if k != "kind"}, where)  # type: ignore[no-any-return]
     except ConfigError as exc:
-        raise ConfigError(f"{where}: {exc}") from None
+        msg = str(exc)
+        raise ConfigError(msg if msg.startswith(where) else f"{where}: {msg}") from None
 
 
 def list_terrain_presets() -> list[str]:

@@ -25,7 +25,7 @@ Layout (every key is checked; unknown keys are rejected with their name)::
     [initial]                       # optional named initial states
     v1x = 1.0
 
-    [events]                        # optional
+    [events]                        # optional; keys: the names of atvsim.model.registry.EVENTS
     lift_off = true
     articulation_limit = 1.2        # rad, or false
     stall = false                   # speed in m/s, or false
@@ -59,8 +59,8 @@ from .. import _validate as v
 from ..core import state as S
 from ..errors import ConfigError, FileKindError, SimulationError
 from ..io import file_reference, read_toml
-from ..model.registry import DriveMode, SteerMode, drive_from_dict, steer_from_dict
-from ..model.events import ArticulationLimit, Event, LiftOff, Stall
+from ..model.registry import EVENTS, DriveMode, SteerMode, drive_from_dict, steer_from_dict
+from ..model.events import Event, LiftOff
 from ..model.slope import Slope
 from ..model.terrain import Terrain, load_terrain, terrain_from_dict
 from ..model.vehicle import Vehicle, load_vehicle, vehicle_from_dict
@@ -224,20 +224,14 @@ def _terrain(data: Any, base: Path, where: str) -> Terrain:
 
 
 def _events(data: Any, where: str) -> tuple[Event, ...]:
-    v.check_keys(where, data, {"lift_off", "articulation_limit", "stall"})
+    """The watched events of an ``[events]`` table: each key a name of `atvsim.model.registry.EVENTS`, its value
+    read by its class (`atvsim.model.events.Event.from_scenario`); an absent key keeps the class's default."""
+    v.check_keys(where, data, set(EVENTS))
     out: list[Event] = []
-    lift = data.get("lift_off", True)
-    if not isinstance(lift, bool):
-        raise ConfigError(f"{where}.lift_off = {lift!r}: expected true or false")
-    if lift:
-        out.append(LiftOff())
-    lim = data.get("articulation_limit", False)
-    if lim is not False:
-        out.append(ArticulationLimit(limit=v.real(f"{where}.articulation_limit", lim, gt=0, lt=3.141592653589793,
-                                                  unit="rad (or false)")))
-    st = data.get("stall", False)
-    if st is not False:
-        out.append(Stall(speed=v.real(f"{where}.stall", st, gt=0, unit="m/s (or false)")))
+    for key, cls in EVENTS.items():
+        ev = cls.from_scenario(data.get(key, cls.watched_by_default), f"{where}.{key}")
+        if ev is not None:
+            out.append(ev)
     return tuple(out)
 
 
