@@ -59,15 +59,16 @@ from ..model.vehicle import Vehicle
 from . import steadybelt, steadythrust
 from .kinematics import check_alpha
 from .steadybelt import SOIL_STEADY_COLUMNS, BeltRule, belt_rule, paper_order
-from .steadystate import RELAX_TIME, SteadyState
-from .steadythrust import SEARCH_ITERATIONS, SEARCH_SEEDS, parse_rule
+from .steadystate import RELAX_TIME, SteadyState  # noqa: F401 (RELAX_TIME: see __all__)
+from .steadythrust import SEARCH_ITERATIONS, SEARCH_SEEDS, parse_rule  # noqa: F401
 
 if TYPE_CHECKING:
     import pandas as pd
 
+# SteadyState and parse_rule are defined in steadystate and steadythrust and stay public here, as do (outside
+# __all__) SOIL_STEADY_COLUMNS, SEARCH_SEEDS, SEARCH_ITERATIONS and RELAX_TIME, for the code that imports them from here.
 __all__ = ["SteadyState", "steady_turn", "steady_sweep", "skid_steer_turn", "skid_comparison", "STEADY_COLUMNS",
-           "SOIL_STEADY_COLUMNS", "SOIL_SKID_COLUMNS", "parse_rule", "SEARCH_SEEDS", "SEARCH_ITERATIONS",
-           "RELAX_TIME"]
+           "parse_rule"]
 
 #: The documented columns of `steady_sweep` (paper naming for the thrusts, as in Fig. 6:
 #: F11d front inside, F12d front outside, F21d rear inside, F22d rear outside; inside = left for alpha >= 0).
