@@ -129,6 +129,9 @@ class Terrain:
     core_kind: ClassVar[int | None] = None
     #: whether the track thrusts come from the belts' slip (then the drive acts through the belts).
     belt_driven: ClassVar[bool] = False
+    #: the fields holding the (lateral, longitudinal) resistance coefficients of a coefficient law (firm, soft):
+    #: validated here (lateral from `MIN_COEFFICIENT`, longitudinal from 0, both at most 5) and `coefficients`.
+    coefficient_fields: ClassVar[tuple[str, str] | None] = None
 
     def __init_subclass__(cls, key: str | None = None, **kw: Any) -> None:
         super().__init_subclass__(**kw)
@@ -150,11 +153,17 @@ class Terrain:
         )
         v.text("name", self.name)
         v.text("source", self.source)
+        if self.coefficient_fields is not None:
+            for name, low in zip(self.coefficient_fields, (MIN_COEFFICIENT, 0.0)):
+                object.__setattr__(self, name, v.real(name, getattr(self, name), ge=low, le=5.0))
 
     @property
     def coefficients(self) -> tuple[float, float]:
         """(lateral, longitudinal) resistance coefficients."""
-        raise NotImplementedError  # pragma: no cover - interface
+        if self.coefficient_fields is None:
+            raise NotImplementedError(f"{type(self).__name__} must implement coefficients")  # pragma: no cover
+        lat, lon = self.coefficient_fields
+        return getattr(self, lat), getattr(self, lon)
 
     def unit_forces(
         self, unit: UnitContact, vx: float, vy: float, w: float, Mx: float, My: float
@@ -222,15 +231,7 @@ class FirmGround(Terrain, key="firm"):
     mu: float = 0.6
     f_r: float = 0.06
     core_kind: ClassVar[int | None] = P.TERRAIN_FIRM
-
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        object.__setattr__(self, "mu", v.real("mu", self.mu, ge=MIN_COEFFICIENT, le=5.0))
-        object.__setattr__(self, "f_r", v.real("f_r", self.f_r, ge=0, le=5.0))
-
-    @property
-    def coefficients(self) -> tuple[float, float]:
-        return self.mu, self.f_r
+    coefficient_fields: ClassVar[tuple[str, str] | None] = ("mu", "f_r")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -254,15 +255,7 @@ class SoftGround(Terrain, key="soft"):
     eps_steer: float = 0.6
     eps_long: float = 0.06
     core_kind: ClassVar[int | None] = P.TERRAIN_SOFT
-
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        object.__setattr__(self, "eps_steer", v.real("eps_steer", self.eps_steer, ge=MIN_COEFFICIENT, le=5.0))
-        object.__setattr__(self, "eps_long", v.real("eps_long", self.eps_long, ge=0, le=5.0))
-
-    @property
-    def coefficients(self) -> tuple[float, float]:
-        return self.eps_steer, self.eps_long
+    coefficient_fields: ClassVar[tuple[str, str] | None] = ("eps_steer", "eps_long")
 
 
 #: Normal-load models of `SoilGround` by name, and their core codes.
