@@ -324,10 +324,7 @@ def belt_turn(vehicle: Vehicle, terrain: SoilGround, alpha: float, speed: float,
 def attempt(prob: SoilProblem, F: Residual, belts: Any, alpha: float, speed: float, y0: np.ndarray,
             scale: np.ndarray, tol: float, max_iter: int) -> SteadyState:
     """Newton's method from ``y0`` (v1y, w, then the belt unknowns ``belts`` maps to four belt speeds)."""
-    try:
-        y, ok, it, res = newton(F, y0, scale, tol, max_iter)
-    except FloatingPointError:
-        y, ok, it, res = y0, False, 0, math.inf
+    y, ok, it, res = newton(F, y0, scale, tol, max_iter)
     return finish(prob, alpha, speed, y[0], y[1], belts(y), ok, it, res)
 
 

@@ -95,7 +95,19 @@ def turn_state(alpha: float, speed: float, v1y: float, w: float) -> np.ndarray:
 
 def newton(F: Residual, y0: np.ndarray, scale: np.ndarray, tol: float, max_iter: int,
            bounds: Any = None) -> tuple[np.ndarray, bool, int, float]:
-    """Newton's method with a forward-difference Jacobian and backtracking (``bounds(y)`` False: step too far)."""
+    """Newton's method with a forward-difference Jacobian and backtracking (``bounds(y)`` False: step too far).
+
+    Returns ``(y, converged, iterations, residual norm)``; a floating-point error of ``F`` (numpy's
+    error state raising) ends it unconverged at ``y0`` with an infinite residual.
+    """
+    try:
+        return _newton(F, y0, scale, tol, max_iter, bounds)
+    except FloatingPointError:
+        return y0, False, 0, math.inf
+
+
+def _newton(F: Residual, y0: np.ndarray, scale: np.ndarray, tol: float, max_iter: int,
+            bounds: Any) -> tuple[np.ndarray, bool, int, float]:
     y = y0.astype(float).copy()
     r = F(y)
     norm = float(np.linalg.norm(r))

@@ -109,10 +109,7 @@ def finish(prob: ThrustProblem, alpha: float, speed: float, v1y: float, w: float
 def attempt(prob: ThrustProblem, F: Residual, alpha: float, speed: float, rule: ThrustSplit, y0: np.ndarray,
             scale: np.ndarray, tol: float, max_iter: int) -> SteadyState:
     """Newton's method from ``y0`` = (v1y, w, T); the `SteadyState` it ends on."""
-    try:
-        y, ok, it, res = newton(F, y0, scale, tol, max_iter)
-    except FloatingPointError:
-        y, ok, it, res = y0, False, 0, math.inf
+    y, ok, it, res = newton(F, y0, scale, tol, max_iter)
     return finish(prob, alpha, speed, y[0], y[1], rule.split(y[2]), ok, it, res, y[2])
 
 
@@ -223,8 +220,5 @@ def skid_turn(vehicle: Vehicle, terrain: Terrain, radius: float, speed: float,
 
     mg = prob.mass * gravity
     y0 = np.array(guess if guess is not None else (0.0, speed / radius, prob.c_lon * mg, 0.1 * mg))
-    try:
-        y, ok, it, res = newton(F, y0, np.array([1.0, 1.0, mg, mg]), tol, max_iter)
-    except FloatingPointError:
-        y, ok, it, res = y0, False, 0, math.inf
+    y, ok, it, res = newton(F, y0, np.array([1.0, 1.0, mg, mg]), tol, max_iter)
     return finish(prob, 0.0, speed, y[0], y[1], thrusts(y), ok, it, res, y[2])
