@@ -220,12 +220,8 @@ class FirmGround(Terrain, key="firm"):
         Coefficient of lateral friction between track and ground, from 0.001 (`MIN_COEFFICIENT`) to 5.
     f_r : float
         Coefficient of longitudinal (motion) resistance, >= 0 (<= 5).
-    regularisation_speed : float, optional
-        Half-width of the viscous zone of the regularised sign, m/s (see `Terrain`).
-    name : str, optional
-        Label.
-    source : str, optional
-        Citation of the values.
+    regularisation_speed, name, source : optional
+        As for every `Terrain`: the regularised sign's viscous half-width (m/s), label, citation.
     """
 
     mu: float = 0.6
@@ -244,12 +240,8 @@ class SoftGround(Terrain, key="soft"):
         Steer (lateral) resistance coefficient (paper: epsilon_s), from 0.001 to 5.
     eps_long : float
         Longitudinal resistance coefficient (paper: epsilon_r), >= 0 (<= 5).
-    regularisation_speed : float, optional
-        Half-width of the viscous zone of the regularised sign, m/s (see `Terrain`).
-    name : str, optional
-        Label.
-    source : str, optional
-        Citation of the values.
+    regularisation_speed, name, source : optional
+        As for every `Terrain`: the regularised sign's viscous half-width (m/s), label, citation.
     """
 
     eps_steer: float = 0.6
