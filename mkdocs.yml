@@ -48,6 +48,7 @@ nav:
   - Architecture: architecture.md
   - Theory: theory.md
   - Terramechanics (soils): terramechanics.md
+  - The vehicle on snow: snow.md
   - Slopes, hydraulic steering, path following: slopes-hydraulics.md
   - How-to:
       - Vehicle, terrain and scenario files: howto-files.md

@@ -32,7 +32,7 @@ WRITERS = {"cli/maneuver.py": "test_maneuver_figures", "cli/path.py": "test_path
            "cli/simulate.py": "test_path_and_simulate_figures", "cli/steady.py": "test_steady_figure",
            "cli/stability.py": "test_root_locus_figures", "paper/figures.py": "test_reproduce_figures_and_report",
            "paper/soils.py": "test_soil_figures_and_report", "animate.py": "test_animation_frames_to_scale_with_a_key",
-           "cli/_fitting.py": "test_fit_figures"}
+           "cli/_fitting.py": "test_fit_figures", "paper/snow.py": "test_snow_figures"}
 
 
 @pytest.fixture
@@ -144,6 +144,15 @@ def test_soil_figures_and_report(saved, tmp_path, monkeypatch):
     _clean(saved, len(outputs))
     report = (tmp_path / "REPORT.md").read_text()
     assert re.search(r"^\| Jt1 \| [-0-9.e+]+ \| kg m\^2 \|$", report, re.M)
+
+
+@pytest.mark.slow
+def test_snow_figures(saved, tmp_path, monkeypatch):
+    from atvsim.paper import snow as S
+
+    monkeypatch.setattr(S, "SOILS", ("snow-us", "lete-sand"))  # the deepest sinkage and the shallowest
+    S.reproduce_snow(tmp_path)
+    _clean(saved, len(S.OUTPUTS))
 
 
 # ------------------------------------------------------------------------------------------ the commands

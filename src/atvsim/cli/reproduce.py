@@ -19,11 +19,14 @@ MARKER = ".atvsim-reproduce.json"
 
 def register(sub: Any) -> None:
     """Add the command's parser to ``sub``."""
-    r = sub.add_parser("reproduce", help="reproduce the paper's figures (PNG, CSV, REPORT.md); soils: the soil study",
+    r = sub.add_parser("reproduce", help="reproduce the paper's figures (PNG, CSV, REPORT.md); soils: the soil study and the snow case",
                        description="Writes the seed paper's figures (fig5, fig6, fig7) and the studies beyond it "
                        "(steady, skid, formulations) with a REPORT.md; 'soils' writes the terramechanics study "
                        "(drawbar pull, steady turns, articulated vs skid steering on soils, Fig. 7 on dry sand) "
-                       "with its own REPORT.md; 'all' writes every figure and the soil study into OUT/soils. "
+                       "with its own REPORT.md, and in OUT/snow the snow case (the paper vehicle and bv206-class "
+                       "on the shipped snows and sands, fresh soil against followed ruts, straight and turning, "
+                       "articulated vs skid steering; its SNOW.md; always these two presets, whatever --vehicle); "
+                       "'all' writes every figure and the soil study into OUT/soils (the snow case into OUT/soils/snow). "
                        "An interrupted run is finished by the same command: the figures already written are "
                        "kept, the missing ones computed.")
     r.add_argument("figure", nargs="?", default="all", choices=(*FIGURES, "soils", "all"))
@@ -35,14 +38,16 @@ def register(sub: Any) -> None:
 
 def _targets(figure: str, out: Path) -> list[Path]:
     from ..paper.figures import FIGURES
+    from ..paper.snow import snow_files
     from ..paper.soils import OUTPUTS
 
     soils = [out / f"{n}.{e}" for n, _, _ in OUTPUTS for e in ("csv", "png")] + [out / "REPORT.md"]
+    soils += snow_files(out / "snow")
     if figure == "soils":
         return soils
     which = list(FIGURES) if figure == "all" else [figure]
     files = [out / f"{n}.{e}" for n in which for e in ("csv", "png")] + [out / "REPORT.md"]
-    return files + ([f.parent / "soils" / f.name for f in soils] if figure == "all" else [])
+    return files + ([out / "soils" / f.relative_to(out) for f in soils] if figure == "all" else [])
 
 
 def _resume(args: argparse.Namespace, request: dict[str, Any], out: Path) -> bool:
@@ -82,12 +87,12 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     resume = _resume(args, request, out)
     write_text_atomic(out / MARKER, json.dumps(request, indent=1) + "\n", force=True)
     if args.figure == "soils":
-        files = reproduce_soils(out, vehicle=veh, force=args.force, resume=resume)
+        files = reproduce_soils(out, vehicle=veh, force=args.force, resume=resume, snow=True)
     else:
         which = list(FIGURES) if args.figure == "all" else [args.figure]
         files = reproduce(out, which, vehicle=veh, force=args.force, resume=resume)
         if args.figure == "all":
-            files += reproduce_soils(out / "soils", vehicle=veh, force=args.force, resume=resume)
+            files += reproduce_soils(out / "soils", vehicle=veh, force=args.force, resume=resume, snow=True)
     (out / MARKER).unlink(missing_ok=True)
     if resume:
         print(f"finished the interrupted reproduction in {out}: kept the files already there", file=sys.stderr)

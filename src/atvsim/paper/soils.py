@@ -13,7 +13,8 @@ soils (`SOILS`):
   largest sprocket torque and mean track slip; the check of Watanabe and Kitano's claim;
 - ``fig7_soil.csv/.png``: the seed paper's Fig. 7 manoeuvre on dry sand with the belt
   speeds as inputs: path beside the no-slip path, slips, sinkage, sprocket power;
-- ``REPORT.md``: parameters and sources, spot values, the comparison in numbers.
+- ``REPORT.md``: parameters and sources, spot values, the comparison in numbers;
+- with ``snow=True`` (as `atvsim reproduce soils`): the snow case of `atvsim.paper.snow` in ``snow/``.
 """
 
 from __future__ import annotations
@@ -36,13 +37,13 @@ from ..io import check_writable, write_text_atomic
 from ..model.drives import TrackSpeedDrive
 from ..model.steering import PrescribedSteer
 from ..model.profiles import Ramp
-from ..model.soil import load_soil
 from ..model.terrain import SoilGround
 from ..model.vehicle import Vehicle, preset
 from ..plot import legend_outside, new_figure, plain_log_axis, save_png
 from ..model.assembly import Model
 from ..sim.simulation import simulate
 from .figures import parameter_rows
+from .soilcommon import SPEED, soil_colours, soil_key, soil_table
 
 __all__ = ["SOILS", "RULES", "reproduce_soils", "drawbar_data", "steady_data", "skid_data", "fig7_soil_data",
            "report_markdown", "WATANABE_KITANO"]
@@ -51,8 +52,6 @@ __all__ = ["SOILS", "RULES", "reproduce_soils", "drawbar_data", "steady_data", "
 SOILS = ("dry-sand", "lete-sand", "clayey-soil", "snow-us")
 #: Belt rules of the articulated turns: a rigid drive line and open differentials.
 RULES = ("equal", "equal-torque")
-#: Front CG speed, m/s (the seed paper's).
-SPEED = 1.0
 #: Articulation angles of the steady turns, rad.
 ALPHAS = tuple(np.round(np.linspace(0.1, 0.8, 15), 4))
 #: Belt speed of the Fig. 7 run on dry sand, m/s (all four belts).
@@ -119,19 +118,6 @@ def fig7_soil_data(vehicle: Vehicle, t_end: float = 50.0, dt: float = 0.1) -> pd
 
 
 # ------------------------------------------------------------------------------------------ plots
-def _soil_colours(names: Any) -> dict[str, str]:
-    return {str(n): f"C{k}" for k, n in enumerate(dict.fromkeys(str(x) for x in names))}
-
-
-def _key(ax: Any, colours: dict[str, str], styles: Sequence[tuple[str, dict[str, Any]]], title: str) -> None:
-    """One legend right of ``ax``: a colour per soil, then a style per curve kind (not every pair)."""
-    from matplotlib.lines import Line2D
-
-    handles = [Line2D([], [], color=c, lw=2, label=n) for n, c in colours.items()]
-    handles += [Line2D([], [], label=lab, **{"color": "0.25", **kw}) for lab, kw in styles]
-    legend_outside(ax, handles, title=title)
-
-
 def _plot_drawbar(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     fig, axes = new_figure(1, 2, figsize=(11, 4.2))
     for name, block in df.groupby("soil", sort=False):
@@ -151,7 +137,7 @@ def _plot_drawbar(df: pd.DataFrame, vehicle: Vehicle) -> Any:
 def _plot_steady(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     fig, axes = new_figure(1, 3, figsize=(14, 4.2))
     style = {"equal": "-", "equal-torque": "--"}
-    colours = _soil_colours(df.soil)
+    colours = soil_colours(df.soil)
     for (name, rule), block in df.groupby(["soil", "rule"], sort=False):
         ok = block[block.converged.astype(bool)]
         kw: dict[str, Any] = {"ls": style[str(rule)], "color": colours[str(name)]}
@@ -167,15 +153,15 @@ def _plot_steady(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     for ax in axes:
         ax.set_xlabel(r"articulation angle $\alpha$ / rad")
         ax.grid(True, lw=0.3)
-    _key(axes[2], colours, [("equal belt speeds", {"ls": "-"}), ("equal sprocket torques", {"ls": "--"}),
-                            ("no slip ($R_1$)", {"ls": ":", "color": "k"})], "soil; belt rule")
+    soil_key(axes[2], colours, [("equal belt speeds", {"ls": "-"}), ("equal sprocket torques", {"ls": "--"}),
+                                ("no slip ($R_1$)", {"ls": ":", "color": "k"})], "soil; belt rule")
     fig.suptitle(f"{vehicle.name}: steady turns at {SPEED:g} m/s on soils", fontsize="medium")
     return fig
 
 
 def _plot_skid(df: pd.DataFrame, vehicle: Vehicle) -> Any:
     fig, axes = new_figure(1, 3, figsize=(14, 4.2))
-    colours = _soil_colours(df.soil)
+    colours = soil_colours(df.soil)
     for (name, rule), block in df.groupby(["soil", "rule"], sort=False):
         ok = block[block.converged_articulated & block.converged_skid]
         c = colours[str(name)]
@@ -194,9 +180,9 @@ def _plot_skid(df: pd.DataFrame, vehicle: Vehicle) -> Any:
         ax.set_xlabel("front-CG turning radius $R_1$ / m")
         plain_log_axis(ax, "x")
         ax.grid(True, lw=0.3)
-    _key(axes[2], colours, [("skid steering", {"ls": "-", "marker": "o", "ms": 3}),
-                            ("articulated, equal belt speeds", {"ls": "-", "lw": 1}),
-                            ("articulated, equal torques", {"ls": "--", "lw": 1})], "soil; steering")
+    soil_key(axes[2], colours, [("skid steering", {"ls": "-", "marker": "o", "ms": 3}),
+                                ("articulated, equal belt speeds", {"ls": "-", "lw": 1}),
+                                ("articulated, equal torques", {"ls": "--", "lw": 1})], "soil; steering")
     fig.suptitle(f"{vehicle.name}: articulated vs skid steering at {SPEED:g} m/s, same front-CG radius",
                  fontsize="medium")
     return fig
@@ -241,17 +227,6 @@ def _plot_fig7(df: pd.DataFrame, vehicle: Vehicle) -> Any:
 
 
 # ------------------------------------------------------------------------------------------ report
-def _soil_table(soils: Sequence[str]) -> str:
-    lines = ["| soil | n | k_c (kN/m^(n+1)) | k_phi (kN/m^(n+2)) | c (kPa) | phi (deg) | K (m) | source |",
-             "|---|---|---|---|---|---|---|---|"]
-    for name in soils:
-        s = load_soil(name)
-        k = f"{s.K:g} (assumed)" if "K" in s.assumptions else f"{s.K:g}"
-        lines.append(f"| {name} | {s.n:g} | {s.k_c:g} | {s.k_phi:g} | {s.c:g} | {s.phi:g} | {k} | {s.source} |")
-    notes = [f"- {name}, K: {load_soil(name).assumptions['K']}" for name in soils if "K" in load_soil(name).assumptions]
-    return "\n".join(lines) + "\n\nAssumed values:\n\n" + "\n".join(notes) + "\n"
-
-
 def _vehicle_table(vehicle: Vehicle) -> str:
     return "| symbol | value | unit |\n|---|---|---|\n" + parameter_rows(vehicle) + "\n"
 
@@ -350,7 +325,7 @@ tracks are driven through their belts: belt speeds (rigid drive line, "equal"), 
 Bekker and Mohr-Coulomb values from the table of terrain values in Wong, Theory of Ground Vehicles
 (4th ed., 2008, ch. 2, Table 2.3); the shear deformation modulus K is in no such table.
 
-{_soil_table(sorted(set(drawbar.soil)))}
+{soil_table(sorted(set(drawbar.soil)))}
 ## Drawbar pull (drawbar.csv/.png)
 
 The whole vehicle straight at one slip for all four tracks, static loads. Tractive efficiency
@@ -406,7 +381,7 @@ OUTPUTS = (("drawbar", drawbar_data, _plot_drawbar), ("steady", steady_data, _pl
 
 
 def reproduce_soils(out_dir: str | os.PathLike[str], *, vehicle: Vehicle | None = None,
-                    force: bool = True, resume: bool = False) -> list[Path]:
+                    force: bool = True, resume: bool = False, snow: bool = False) -> list[Path]:
     """Write the soil study's CSV and PNG files and its REPORT.md into ``out_dir``.
 
     Parameters
@@ -421,6 +396,9 @@ def reproduce_soils(out_dir: str | os.PathLike[str], *, vehicle: Vehicle | None 
     resume : bool, optional
         Finish an interrupted study into ``out_dir`` (of the same request: the caller checks that): an
         output whose CSV and PNG are both there is kept and its CSV read back for REPORT.md.
+    snow : bool, optional
+        Also write the snow case (`atvsim.paper.snow.reproduce_snow`, both shipped vehicles whatever
+        ``vehicle`` is) into ``out_dir/snow``; default False.
 
     Returns
     -------
@@ -432,6 +410,10 @@ def reproduce_soils(out_dir: str | os.PathLike[str], *, vehicle: Vehicle | None 
     if out.exists() and not out.is_dir():
         raise ConfigError(f"out = {str(out)!r}: exists and is not a directory")
     targets = [out / f"{n}.{ext}" for n, _, _ in OUTPUTS for ext in ("csv", "png")] + [out / "REPORT.md"]
+    if snow:
+        from .snow import snow_files
+
+        targets += snow_files(out / "snow")
     done = {n for n, _, _ in OUTPUTS if resume and (out / f"{n}.csv").is_file() and (out / f"{n}.png").is_file()}
     force = force or resume
     if not force:
@@ -453,4 +435,8 @@ def reproduce_soils(out_dir: str | os.PathLike[str], *, vehicle: Vehicle | None 
                            [f"{n}.{ext}" for n, _, _ in OUTPUTS for ext in ("csv", "png")])
     write_text_atomic(out / "REPORT.md", text, force=force)
     written.append(out / "REPORT.md")
+    if snow:
+        from .snow import reproduce_snow
+
+        written += reproduce_snow(out / "snow", force=force, resume=resume)
     return written
