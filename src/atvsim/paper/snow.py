@@ -247,6 +247,11 @@ def us_snow_summary(data: dict[str, pd.DataFrame], soil: str = "snow-us") -> dic
     return out
 
 
+def _g4(x: float) -> str:
+    """Four significant digits, never in exponent form (0.1586, 64.03, 1212, 19513)."""
+    return f"{x:.0f}" if abs(x) >= 1e3 else f"{float(f'{x:.4g}'):g}"
+
+
 def _drawbar_table(db: pd.DataFrame) -> str:
     lines = [f"| vehicle | soil | DP at i = {SPOT_SLIP:g}, fresh / followed | sinkage front / rear | "
              "compaction front | compaction rear, fresh / followed | compaction resistance / weight, fresh / followed |",
@@ -256,8 +261,8 @@ def _drawbar_table(db: pd.DataFrame) -> str:
         fo = _at(b[b.ruts == "follow"], "slip", SPOT_SLIP)
         lines.append(f"| {vname} | {soil} | {fr.drawbar_pull_N:.0f} / {fo.drawbar_pull_N:.0f} N | "
                      f"{1e3 * fr.sinkage_front_m:.1f} / {1e3 * fr.sinkage_rear_m:.1f} mm | "
-                     f"{fr.compaction_resistance_front_N:.3g} N | {fr.compaction_resistance_rear_N:.3g} / "
-                     f"{fo.compaction_resistance_rear_N:.3g} N | {fr.compaction_resistance_N / fr.weight_N:.4f} / "
+                     f"{_g4(fr.compaction_resistance_front_N)} N | {_g4(fr.compaction_resistance_rear_N)} / "
+                     f"{_g4(fo.compaction_resistance_rear_N)} N | {fr.compaction_resistance_N / fr.weight_N:.4f} / "
                      f"{fo.compaction_resistance_N / fo.weight_N:.4f} |")
     return "\n".join(lines) + "\n"
 
@@ -271,8 +276,8 @@ def _turns_table(tu: pd.DataFrame) -> str:
             lines.append(f"| {vname} | {soil} | no steady state: " + ", ".join(str(r.reason) for r in rows) + " | | | |")
             continue
         fr, fo = rows
-        lines.append(f"| {vname} | {soil} | {fr.R1_m:.2f} / {fo.R1_m:.2f} m | {fr.power_W:.4g} / {fo.power_W:.4g} W | "
-                     f"{fr.compaction_power_W:.4g} / {fo.compaction_power_W:.4g} W | "
+        lines.append(f"| {vname} | {soil} | {fr.R1_m:.2f} / {fo.R1_m:.2f} m | {_g4(fr.power_W)} / {_g4(fo.power_W)} W | "
+                     f"{_g4(fr.compaction_power_W)} / {_g4(fo.compaction_power_W)} W | "
                      f"{fr.max_abs_slip:.3f} / {fo.max_abs_slip:.3f} |")
     return "\n".join(lines) + "\n"
 
@@ -287,7 +292,7 @@ def _skid_table(sk: pd.DataFrame) -> str:
         if not (r.converged_articulated and r.converged_skid):
             lines.append(f"| {vname} | {soil} | no steady state both ways | | | {more} |")
             continue
-        lines.append(f"| {vname} | {soil} | {r.R1_m:.2f} m | {r.power_articulated_W:.4g} / {r.power_skid_W:.4g} W | "
+        lines.append(f"| {vname} | {soil} | {r.R1_m:.2f} m | {_g4(r.power_articulated_W)} / {_g4(r.power_skid_W)} W | "
                      f"{r.power_ratio_skid_over_articulated:.2f} | {more} |")
     return "\n".join(lines) + "\n"
 
