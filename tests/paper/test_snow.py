@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from figure_check import problems
 
-from atvsim import load_soil, preset
+from atvsim import ConfigError, load_soil, preset
 from atvsim.model.assembly import STANDARD_GRAVITY
 from atvsim.paper import snow as S
 
@@ -97,7 +97,7 @@ def test_the_us_snow_summary_is_read_at_grid_points(us_snow):
         row = db[(db.vehicle == vehicle) & (db.ruts == "follow") & (db.slip == S.SPOT_SLIP)]
         assert len(row) == 1 and d["dp_follow"] == row.drawbar_pull_N.iloc[0]
         assert d["dp_follow"] > d["dp_fresh"] and d["turn_power_follow"] < d["turn_power_fresh"]
-    with pytest.raises(Exception, match="not a point of the grid"):
+    with pytest.raises(ConfigError, match="not a point of the grid"):
         S._at(db, "slip", 0.205)
 
 

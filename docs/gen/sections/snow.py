@@ -55,3 +55,6 @@ def snow(out: Output, ws: Workspace) -> None:
     tu = data["turns"]
     out.num("turns.unsolved", int((~tu.converged.astype(bool)).sum()), ".0f")
     out.num("turns.all", len(tu), ".0f")
+    ok = tu[tu.converged.astype(bool)]
+    balance = float((ok.power_W - ok.sliding_power_W - ok.compaction_power_W).abs().max() / ok.power_W.abs().max())
+    out.num("turns.balance", "1e-6" if balance < 1e-6 else f"{balance:.0e}")  # a bound: stable against CSV rounding

@@ -19,14 +19,16 @@ MARKER = ".atvsim-reproduce.json"
 
 def register(sub: Any) -> None:
     """Add the command's parser to ``sub``."""
-    r = sub.add_parser("reproduce", help="reproduce the paper's figures (PNG, CSV, REPORT.md); soils: the soil study and the snow case",
+    r = sub.add_parser("reproduce", help="reproduce the paper's figures (PNG, CSV, REPORT.md); soils: the soil "
+                       "study and the snow case",
                        description="Writes the seed paper's figures (fig5, fig6, fig7) and the studies beyond it "
                        "(steady, skid, formulations) with a REPORT.md; 'soils' writes the terramechanics study "
                        "(drawbar pull, steady turns, articulated vs skid steering on soils, Fig. 7 on dry sand) "
                        "with its own REPORT.md, and in OUT/snow the snow case (the paper vehicle and bv206-class "
                        "on the shipped snows and sands, fresh soil against followed ruts, straight and turning, "
                        "articulated vs skid steering; its SNOW.md; always these two presets, whatever --vehicle); "
-                       "'all' writes every figure and the soil study into OUT/soils (the snow case into OUT/soils/snow). "
+                       "'all' writes every figure and the soil study into OUT/soils (the snow case into "
+                       "OUT/soils/snow). "
                        "An interrupted run is finished by the same command: the figures already written are "
                        "kept, the missing ones computed.")
     r.add_argument("figure", nargs="?", default="all", choices=(*FIGURES, "soils", "all"))

@@ -63,7 +63,7 @@ RUT_LABELS = {"fresh": "fresh soil", "follow": "followed ruts"}
 
 
 def alphas(vehicle: str) -> tuple[float, ...]:
-    """Articulation angles of the steady turns of ``vehicle`` (a preset name): 0.1 rad to its `ALPHA_MAX`, every 0.05."""
+    """Articulation angles (rad) of the steady turns of ``vehicle`` (a preset): 0.1 to its `ALPHA_MAX`, step 0.05."""
     top = ALPHA_MAX.get(vehicle, 0.6)
     return tuple(float(x) for x in np.round(np.arange(0.1, top + 1e-9, 0.05), 4))
 
@@ -121,7 +121,21 @@ def skid_data(vehicles: Sequence[str] | None = None, soils: Sequence[str] | None
 
 
 def snow_data(vehicles: Sequence[str] | None = None, soils: Sequence[str] | None = None) -> dict[str, pd.DataFrame]:
-    """The three tables of the snow case: ``{"drawbar": ..., "turns": ..., "skid": ...}``."""
+    """The three tables of the snow case.
+
+    Parameters
+    ----------
+    vehicles : sequence of str, optional
+        Preset names (default `VEHICLES`).
+    soils : sequence of str, optional
+        Shipped soil names (default `SOILS`).
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        ``"drawbar"`` (`drawbar_data`: forces in N, sinkages in m), ``"turns"`` (`turns_data`: powers in W,
+        radii in m, sinkages in m) and ``"skid"`` (`skid_data`: powers in W, radii in m).
+    """
     return {name: fn(vehicles, soils) for name, fn, _ in OUTPUTS}
 
 
@@ -223,9 +237,21 @@ def _at(df: pd.DataFrame, col: str, x: float) -> pd.Series:
 def us_snow_summary(data: dict[str, pd.DataFrame], soil: str = "snow-us") -> dict[str, dict[str, float]]:
     """Fresh against followed ruts on ``soil`` per vehicle: the numbers SNOW.md and the docs state.
 
-    Per vehicle: drawbar pull at `SPOT_SLIP` (N), the compaction resistance of the four tracks and of the
-    rear unit at static loads (N), the static sinkage of the front and rear tracks (m) and the sprocket
-    power of the steady turn at `SPOT_ALPHA` (W), each ``_fresh`` and ``_follow``; the vehicle's weight (N).
+    Parameters
+    ----------
+    data : dict of str to pandas.DataFrame
+        The tables of `snow_data` (or read back from the CSV files of `reproduce_snow`).
+    soil : str, optional
+        A soil of the tables (default ``"snow-us"``).
+
+    Returns
+    -------
+    dict of str to dict of str to float
+        Per vehicle name: ``dp`` the drawbar pull at `SPOT_SLIP` (N), ``compaction`` and ``compaction_rear``
+        the compaction resistance of the four tracks and of the rear unit's two at static loads (N),
+        ``sinkage_front`` and ``sinkage_rear`` (m), ``turn_power`` and ``turn_compaction_power`` the sprocket
+        and compaction power of the steady turn at `SPOT_ALPHA` (W, NaN without a steady state) and
+        ``turn_R1`` its front-CG radius (m), each with the suffix ``_fresh`` or ``_follow``; ``weight`` (N).
     """
     out: dict[str, dict[str, float]] = {}
     db, tu = data["drawbar"], data["turns"]
@@ -254,7 +280,8 @@ def _g4(x: float) -> str:
 
 def _drawbar_table(db: pd.DataFrame) -> str:
     lines = [f"| vehicle | soil | DP at i = {SPOT_SLIP:g}, fresh / followed | sinkage front / rear | "
-             "compaction front | compaction rear, fresh / followed | compaction resistance / weight, fresh / followed |",
+             "compaction front | compaction rear, fresh / followed | "
+             "compaction resistance / weight, fresh / followed |",
              "|---|---|---|---|---|---|---|"]
     for (vname, soil), b in db.groupby(["vehicle", "soil"], sort=False):
         fr = _at(b[b.ruts == "fresh"], "slip", SPOT_SLIP)
@@ -273,10 +300,12 @@ def _turns_table(tu: pd.DataFrame) -> str:
     for (vname, soil), b in tu.groupby(["vehicle", "soil"], sort=False):
         rows = [_at(b[b.ruts == r], "alpha_rad", SPOT_ALPHA) for r in RUTS]
         if not all(bool(r.converged) for r in rows):
-            lines.append(f"| {vname} | {soil} | no steady state: " + ", ".join(str(r.reason) for r in rows) + " | | | |")
+            why = ", ".join(str(r.reason) for r in rows)
+            lines.append(f"| {vname} | {soil} | no steady state: {why} | | | |")
             continue
         fr, fo = rows
-        lines.append(f"| {vname} | {soil} | {fr.R1_m:.2f} / {fo.R1_m:.2f} m | {_g4(fr.power_W)} / {_g4(fo.power_W)} W | "
+        lines.append(f"| {vname} | {soil} | {fr.R1_m:.2f} / {fo.R1_m:.2f} m | "
+                     f"{_g4(fr.power_W)} / {_g4(fo.power_W)} W | "
                      f"{_g4(fr.compaction_power_W)} / {_g4(fo.compaction_power_W)} W | "
                      f"{fr.max_abs_slip:.3f} / {fo.max_abs_slip:.3f} |")
     return "\n".join(lines) + "\n"
@@ -314,7 +343,8 @@ def _failures(data: dict[str, pd.DataFrame]) -> str:
 
 
 def _notes(db: pd.DataFrame) -> str:
-    notes = sorted({(str(r.vehicle), str(n)) for _, r in db.iterrows() for n in (r.note if isinstance(r.note, str) else "").split(NOTE_SEPARATOR) if n})
+    notes = sorted({(str(r.vehicle), n) for _, r in db.iterrows() if isinstance(r.note, str)
+                    for n in r.note.split(NOTE_SEPARATOR) if n})
     return "\n".join(f"- {v}: {n}" for v, n in notes) + "\n" if notes else "None.\n"
 
 
@@ -322,15 +352,22 @@ def _us_paragraph(s: dict[str, dict[str, float]]) -> str:
     parts = []
     for vname, d in s.items():
         gain = d["dp_follow"] - d["dp_fresh"]
+        pct = {r: 100 * d[f"compaction_{r}"] / d["weight"] for r in RUTS}
         parts.append(
-            f"- `{vname}`: drawbar pull at slip {SPOT_SLIP:g} {d['dp_fresh']:.1f} N on fresh snow, {d['dp_follow']:.1f} N "
-            f"with the rear tracks in the front ruts (+{gain:.1f} N, +{100 * gain / d['dp_fresh']:.1f} %); compaction "
-            f"(motion) resistance of the four tracks {d['compaction_fresh']:.1f} N against {d['compaction_follow']:.1f} N "
-            f"({100 * d['compaction_fresh'] / d['weight']:.2f} % and {100 * d['compaction_follow'] / d['weight']:.2f} % of "
-            f"the weight), the rear unit's part {d['compaction_rear_fresh']:.1f} N against {d['compaction_rear_follow']:.1f} N; "
-            f"sprocket power in the steady turn at alpha {SPOT_ALPHA:g} rad and {SPEED:g} m/s (R1 {d['turn_R1_fresh']:.2f} m and {d['turn_R1_follow']:.2f} m) "
+            f"- `{vname}`: drawbar pull at slip {SPOT_SLIP:g} {d['dp_fresh']:.1f} N on fresh snow, "
+            f"{d['dp_follow']:.1f} N with the rear tracks in the front ruts (+{gain:.1f} N, "
+            f"+{100 * gain / d['dp_fresh']:.1f} %); compaction (motion) resistance of the four tracks "
+            f"{d['compaction_fresh']:.1f} N against {d['compaction_follow']:.1f} N ({pct['fresh']:.2f} % and "
+            f"{pct['follow']:.2f} % of the weight), the rear unit's part {d['compaction_rear_fresh']:.1f} N against "
+            f"{d['compaction_rear_follow']:.1f} N; sprocket power in the steady turn at alpha {SPOT_ALPHA:g} rad and "
+            f"{SPEED:g} m/s (R1 {d['turn_R1_fresh']:.2f} m and {d['turn_R1_follow']:.2f} m) "
             f"{d['turn_power_fresh']:.1f} W against {d['turn_power_follow']:.1f} W.")
     return "\n".join(parts) + "\n"
+
+
+def _pressure_kpa(v: Vehicle) -> float:
+    """Mean ground pressure of a front track at its static load, kPa."""
+    return v.m1 * STANDARD_GRAVITY / (2e3 * v.front.track_width * v.front.contact_length)
 
 
 def snow_markdown(data: dict[str, pd.DataFrame], written: Sequence[str]) -> str:
@@ -339,7 +376,7 @@ def snow_markdown(data: dict[str, pd.DataFrame], written: Sequence[str]) -> str:
     tables = report_tables(data)
     vehicles = "\n".join(
         f"- `{n}`: {v.m1 + v.m2:.0f} kg, track width {v.front.track_width:g} m, contact {v.front.contact_length:g} m, "
-        f"mean ground pressure {v.m1 * STANDARD_GRAVITY / (2e3 * v.front.track_width * v.front.contact_length):.1f} kPa "
+        f"mean ground pressure {_pressure_kpa(v):.1f} kPa "
         f"(front track). Source: {v.source}." for n, v in _vehicles(list(dict.fromkeys(db.vehicle))))
     return f"""# atvsim on snow: two vehicles on snows and sands, fresh soil against followed ruts
 
