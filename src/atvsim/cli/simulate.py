@@ -33,6 +33,11 @@ def register(sub: Any) -> None:
     sm.add_argument("--speedup", type=float,
                     help="simulated seconds per second of animation, > 0 (default: 1, or more to fit 150 frames; "
                     "at most 1000 frames)")
+    sm.add_argument("--rut-map", metavar="FILE.png", help="PNG of the rut record (a soil scenario): where each "
+                    "track pressed how deep, and the rear tracks' share in the front ruts against the cover the "
+                    "forces used (atvsim.analysis.rutmap)")
+    sm.add_argument("--ruts-out", metavar="FILE", help="the rut record as netCDF (.nc: the grid and the check) or CSV "
+                    "(.csv: x_m, y_m, depth_m, track of every pressed cell)")
     sm.add_argument("--force", action="store_true", help="overwrite existing outputs")
     sm.set_defaults(func=cmd_simulate)
 
@@ -65,6 +70,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         check_writable(args.animate, force=args.force)
     elif args.speedup is not None or args.fps is not None:
         raise ConfigError("--fps/--speedup: only with --animate FILE")
+    rut_outputs = _check_rut_outputs(args, sc, (out, plot))
     overrides = {}
     if args.method:
         overrides["method"] = args.method
@@ -79,6 +85,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if plot is not None:
         _save_sim_plot(res, str(plot), args.force, title=f"{sc.name or args.scenario}: {sc.description}".rstrip(": "))
         wrote(plot)
+    if rut_outputs:
+        _write_ruts(res, args)
     if args.animate:
         info = res.animate(args.animate, fps=args.fps, speedup=args.speedup, force=args.force)
         print(f"wrote {info.path} ({info.frames} frames, {info.size[0]}x{info.size[1]}, {info.fps:g} fps, "
@@ -92,3 +100,50 @@ def _save_sim_plot(res: Any, path: str, force: bool, title: str = "") -> None:
     fig, axes = new_figure(2, 2, figsize=(10, 8.5))
     res.plot(axes=axes, title=title)
     save_png(fig, path, dpi=150, force=force)
+
+
+def _check_rut_outputs(args: argparse.Namespace, sc: Any, others: tuple[Any, ...]) -> bool:
+    """Validate --rut-map and --ruts-out before the run; True when either is asked."""
+    from pathlib import Path
+
+    from ..io import check_writable
+    from ..model.terrain import SoilGround
+
+    asked = [(flag, value, suffixes) for flag, value, suffixes in
+             (("--rut-map", args.rut_map, (".png",)), ("--ruts-out", args.ruts_out, (".nc", ".csv")))
+             if value is not None]
+    if not asked:
+        return False
+    if not isinstance(sc.terrain, SoilGround):
+        raise ConfigError(f"{asked[0][0]}: the scenario's terrain is {type(sc.terrain).__name__}; a rut record "
+                          "needs a soil terrain ([terrain] kind = \"soil\")")
+    taken = {Path(o).resolve() for o in others if o is not None}
+    for flag, value, suffixes in asked:
+        if Path(value).suffix.lower() not in suffixes:
+            raise ConfigError(f"{flag} {str(value)!r}: unknown format; use {' or '.join(suffixes)}")
+        if Path(value).resolve() in taken:
+            raise ConfigError(f"{flag} {str(value)!r}: the same file as another output")
+        taken.add(Path(value).resolve())
+        check_writable(value, force=args.force)
+    return True
+
+
+def _write_ruts(res: Any, args: argparse.Namespace) -> None:
+    """Build the rut record of ``res`` and write what --rut-map and --ruts-out ask."""
+    from ..analysis.rutmap import plot_rut_check, plot_rut_map, rut_record, rut_volume, save_rut_record
+
+    rec = rut_record(res)
+    if args.ruts_out:
+        save_rut_record(rec, args.ruts_out, force=args.force)
+        wrote(args.ruts_out, f"rut record, cell {rec.attrs['cell_m']:g} m, rut volume {rut_volume(rec):.4g} m^3")
+    if args.rut_map:
+        from ..plot import new_figure, save_png
+
+        fig, axes = new_figure(2, 1, figsize=(7.5, 7.5))
+        plot_rut_map(rec, ax=axes[0])
+        plot_rut_check(rec, ax=axes[1])
+        save_png(fig, args.rut_map, dpi=150, force=args.force)
+        wrote(args.rut_map)
+    if rec.attrs["notes"]:
+        print(one_line(f"note: {rec.attrs['notes']}"), file=sys.stderr)
+
