@@ -15,7 +15,7 @@ import pytest
 from figure_check import problems
 
 from atvsim import FirmGround, Model, PrescribedSteer, SoilGround, SpeedHold, TrackSpeedDrive, preset, simulate
-from atvsim.analysis.rutmap import COVER_TOLERANCE, plot_rut_check, plot_rut_map, rut_record, rut_volume
+from atvsim.analysis.rutmap import COVER_TOLERANCE, rut_figure, rut_record, rut_volume
 from atvsim.core import params as P
 from atvsim.errors import ConfigError
 
@@ -120,12 +120,9 @@ def test_steady_turn_share_against_the_swept_annulus_and_the_closed_form_cover()
 
 
 def test_rut_map_figure_reads_cleanly(straight):
-    from atvsim.plot import new_figure
-
     _, _, _, rec = straight
-    fig, axes = new_figure(2, 1, figsize=(7.5, 7.5))
-    plot_rut_map(rec, ax=axes[0])
-    plot_rut_check(rec, ax=axes[1])
+    fig = rut_figure(rec)
+    axes = fig.axes
     assert axes[0].get_xlabel() == "x / m" and axes[0].get_ylabel() == "y / m"
     assert axes[0].get_aspect() == 1.0
     assert problems(fig) == []

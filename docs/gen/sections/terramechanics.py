@@ -363,3 +363,60 @@ def cost(out: Output, ws: Workspace) -> None:
     # at a fixed ground speed v = 1 m/s: v_t = v / (1 - i), so dF/dv_t = dF/di (1 - i)^2 / v
     dF_dvt = (thrust(slip + h) - thrust(slip - h)) / (2 * h) * (1 - slip) ** 2
     out.num("belt_tau_ms", 1e3 * unit.track_inertia / (unit.sprocket_radius ** 2 * dF_dvt), ".0f")
+
+
+RUTMAP_T_END = 6.0  # s of the Fig. 7 ramp on dry sand: the rear unit is in the front ruts after about 1.5 s
+
+
+@section("terra.rutmap", ("terramechanics.md",), ("terra-rut-map.png",))
+def rutmap(out: Output, ws: Workspace) -> None:
+    """rut_record of the Fig. 7 ramp on dry sand (examples/fig7-ramp-dry-sand.toml, 6 s): the map, its
+    numbers, the cover check, the rut volume with the cell and the sub-step halved; a steady turn's check."""
+    import math
+
+    from atvsim import Model, PrescribedSteer, SoilGround, TrackSpeedDrive, preset, simulate
+    from atvsim.analysis.rutmap import DEFAULT_SUBSTEP, rut_figure, rut_record, rut_volume
+    from atvsim.plot import save_png
+    from atvsim.sim.scenario import load_scenario
+
+    sc = load_scenario(ws.path / "examples" / "fig7-ramp-dry-sand.toml")
+    res = simulate(sc.model(), RUTMAP_T_END, x0=sc.initial or None, options=sc.options)
+    rec = rut_record(res)
+    cell = rec.attrs["cell_m"]
+    out.num("t_end", RUTMAP_T_END, "g")
+    out.num("cell_mm", 1e3 * cell, "g")
+    out.num("substep", DEFAULT_SUBSTEP, "g")
+    depth, track = rec["depth"].values, rec["track_index"].values
+    out.num("depth_front_mm", 1e3 * depth[track <= 1].max(), ".2f")
+    out.num("depth_rear_mm", 1e3 * depth[track >= 2].max(), ".2f")
+    veh = preset("paper-fig5")
+    soil = sc.terrain.soil
+    k = 1e3 * soil.k_c / veh.front.track_width + 1e3 * soil.k_phi
+    w = 0.5 * veh.front.mass * 9.80665 / (veh.front.track_width * veh.front.contact_length)
+    out.num("bekker_mm", 1e3 * (w / k) ** (1.0 / soil.n), ".2f")
+    volume = rut_volume(rec)
+    out.num("volume_l", 1e3 * volume, ".2f")
+    d_cell = abs(rut_volume(rut_record(res, cell=cell / 2)) / volume - 1.0)
+    d_sub = abs(rut_volume(rut_record(res, substep=DEFAULT_SUBSTEP / 2)) / volume - 1.0)
+    out.num("d_cell_pct", 100 * d_cell, ".2g")
+    out.num("d_sub_pct", 100 * d_sub, ".2g")
+    out.num("max_diff", rec.attrs["max_cover_difference"], ".2f")
+    out.num("diff_duration", rec.attrs["cover_difference_duration_s"], ".3g")
+    late = rec["time"].values >= 3.0
+    out.num("late_share", min(rec["share_2L"].values[late].min(), rec["share_2R"].values[late].min()), ".2f")
+    out.num("late_cover", max(rec["cover_2L"].values[late].max(), rec["cover_2R"].values[late].max()), ".2f")
+    out.snippet("terra-rutmap-note", f"```\nnote: {rec.attrs['notes']}\n```")
+    if ws.figures:
+        save_png(rut_figure(rec), ws.path / "terra-rut-map.png", dpi=150)
+        out.figure("terra-rut-map.png", ws.path / "terra-rut-map.png")
+
+    model = Model(veh, SoilGround(soil="dry-sand"), TrackSpeedDrive.equal(1.05), PrescribedSteer(alpha=0.6))
+    turn = simulate(model, 5.0, dt=0.05)
+    trec = rut_record(turn)
+    e = turn["R1"][-1] - turn["R2"][-1]
+    b = veh.front.track_width
+    out.num("turn_offset_mm", 1e3 * e, ".1f")
+    out.num("turn_closed", (min(b / 2, e + b / 2) - max(-b / 2, e - b / 2)) / b, ".2f")
+    out.num("turn_cover", trec["cover_2L"].values[-1], ".2f")
+    out.num("turn_share", trec["share_2L"].values[-1], ".2f")
+    out.num("turn_beta_deg", math.degrees(abs(turn["beta1"][-1])), ".1f")

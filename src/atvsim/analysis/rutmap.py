@@ -37,7 +37,7 @@ from ..errors import ConfigError
 
 __all__ = ["TRACKS", "DEFAULT_CELL_FRACTION", "DEFAULT_SUBSTEP", "COVER_TOLERANCE", "rut_record", "plot_rut_map",
            "rut_volume", "rear_cover_check",
-           "plot_rut_check", "save_rut_record"]
+           "plot_rut_check", "rut_figure", "save_rut_record"]
 
 #: The tracks in the order of the record's ``track`` index: front left, front right, rear left, rear right.
 TRACKS = ("1L", "1R", "2L", "2R")
@@ -46,7 +46,7 @@ TRACKS = ("1L", "1R", "2L", "2R")
 DEFAULT_CELL_FRACTION = 0.1
 #: Default largest movement of a footprint corner between two stamps, in cells (halving it moves the rut
 #: volume of the docs' run by less than 0.1 %).
-DEFAULT_SUBSTEP = 2.0
+DEFAULT_SUBSTEP = 1.0
 #: Largest difference (fraction of the track width) between the record's share of a rear footprint in
 #: the front ruts and the core's cover before the record notes it.
 COVER_TOLERANCE = 0.05
@@ -547,6 +547,15 @@ def plot_rut_check(record: Any, ax: Any = None) -> Any:
     legend_outside(ax)
     return ax
 
+
+def rut_figure(record: Any) -> Any:
+    """A figure of a record: the rut map (`plot_rut_map`) above the cover check (`plot_rut_check`)."""
+    from ..plot import new_figure
+
+    fig, axes = new_figure(2, 1, figsize=(7.5, 7.5))
+    plot_rut_map(record, ax=axes[0])
+    plot_rut_check(record, ax=axes[1])
+    return fig
 
 def save_rut_record(record: Any, path: Any, *, force: bool = True) -> Any:
     """Write a record as netCDF (``.nc``, the whole dataset) or CSV (``.csv``: x_m, y_m, depth_m, track of

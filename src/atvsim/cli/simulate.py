@@ -130,19 +130,16 @@ def _check_rut_outputs(args: argparse.Namespace, sc: Any, others: tuple[Any, ...
 
 def _write_ruts(res: Any, args: argparse.Namespace) -> None:
     """Build the rut record of ``res`` and write what --rut-map and --ruts-out ask."""
-    from ..analysis.rutmap import plot_rut_check, plot_rut_map, rut_record, rut_volume, save_rut_record
+    from ..analysis.rutmap import rut_figure, rut_record, rut_volume, save_rut_record
 
     rec = rut_record(res)
     if args.ruts_out:
         save_rut_record(rec, args.ruts_out, force=args.force)
         wrote(args.ruts_out, f"rut record, cell {rec.attrs['cell_m']:g} m, rut volume {rut_volume(rec):.4g} m^3")
     if args.rut_map:
-        from ..plot import new_figure, save_png
+        from ..plot import save_png
 
-        fig, axes = new_figure(2, 1, figsize=(7.5, 7.5))
-        plot_rut_map(rec, ax=axes[0])
-        plot_rut_check(rec, ax=axes[1])
-        save_png(fig, args.rut_map, dpi=150, force=args.force)
+        save_png(rut_figure(rec), args.rut_map, dpi=150, force=args.force)
         wrote(args.rut_map)
     if rec.attrs["notes"]:
         print(one_line(f"note: {rec.attrs['notes']}"), file=sys.stderr)
