@@ -400,8 +400,6 @@ def rutmap(out: Output, ws: Workspace) -> None:
     d_sub = abs(rut_volume(rut_record(res, substep=DEFAULT_SUBSTEP / 2)) / volume - 1.0)
     out.num("d_cell_pct", 100 * d_cell, ".2g")
     out.num("d_sub_pct", 100 * d_sub, ".2g")
-    out.num("max_diff", rec.attrs["max_cover_difference"], ".2f")
-    out.num("diff_duration", rec.attrs["cover_difference_duration_s"], ".3g")
     late = rec["time"].values >= 3.0
     out.num("late_share", min(rec["share_2L"].values[late].min(), rec["share_2R"].values[late].min()), ".2f")
     out.num("late_cover", max(rec["cover_2L"].values[late].max(), rec["cover_2R"].values[late].max()), ".2f")
