@@ -138,3 +138,11 @@ def test_volume_is_the_depth_sum_and_bad_inputs_are_refused(straight):
     firm = Model(VEH, FirmGround(), SpeedHold(speed=1.0), PrescribedSteer(alpha=0.0))
     with pytest.raises(ConfigError, match="SoilGround"):
         rut_record(simulate(firm, 0.5, dt=0.05))
+
+
+def test_fresh_ruts_are_recorded_but_not_checked():
+    model = Model(VEH, SoilGround(soil="dry-sand", ruts="fresh"), TrackSpeedDrive.equal(1.0),
+                  PrescribedSteer(alpha=0.0))
+    rec = rut_record(simulate(model, 1.0, dt=0.05, x0={"v1x": 1.0}))
+    assert np.all(rec["cover_2L"].values == 0.0) and np.all(rec["share_2L"].values == pytest.approx(1.0))
+    assert rec.attrs["notes"].startswith("rear cover not checked") and "'fresh'" in rec.attrs["notes"]

@@ -9,12 +9,16 @@ with a covered fraction of their width computed from the current motion
   (as the cell's mean depth: the rut volume over the cell, m) and which track pressed it;
 - every track's footprint (contact length x track width, centred on the track's centre line, at the
   unit's centre of gravity) is stamped at its track's sinkage output (``sinkage_1L`` ...: Bekker's
-  sinkage under the mean pressure at the track's load), with the fraction of each cell it covers
-  (a linear ramp over the cell's width across each edge: exact for edges along the grid, and the rut
-  area converges at second order otherwise);
+  sinkage under the mean pressure at the track's load). Between two poses it sweeps the convex hull
+  of its two positions, cut to the annulus the rotation between them keeps; each cell takes the
+  fraction of it that area covers from its signed distance into it (a linear ramp one cell wide
+  across the edge: exact for edges along the grid, averaging out along an edge at any other angle);
 - between two rows the states are interpolated (cubic Hermite in x1, y1, theta1 and alpha with their
   rates from the states, linear in the sinkages; the rear unit's pose follows from the joint's
   geometry) at sub-steps small enough that no footprint corner moves more than ``substep`` cells.
+
+With the defaults, halving the cell or the sub-step moves the rut volume of the docs' run (the Fig. 7
+ramp on dry sand) by less than 0.1 % (docs "Terramechanics", the rut record of a time simulation).
 
 The record then checks the forces' assumption: at each row the share of each rear footprint lying
 in the front ruts pressed so far, against the cover the core used at that row (its own function).
@@ -42,7 +46,7 @@ __all__ = ["TRACKS", "DEFAULT_CELL_FRACTION", "DEFAULT_SUBSTEP", "COVER_TOLERANC
 #: The tracks in the order of the record's ``track`` index: front left, front right, rear left, rear right.
 TRACKS = ("1L", "1R", "2L", "2R")
 #: Default cell side as a fraction of the narrower track width (0.1: halving it moves the rut volume
-#: of the docs' runs by less than 0.1 %).
+#: of the docs' run by less than 0.1 %).
 DEFAULT_CELL_FRACTION = 0.1
 #: Default largest movement of a footprint corner between two stamps, in cells (halving it moves the rut
 #: volume of the docs' run by less than 0.1 %).
