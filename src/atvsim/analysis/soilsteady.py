@@ -148,7 +148,7 @@ class SoilProblem:
     def solve(self, x: np.ndarray, vt: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
         """(unknowns z, inputs u) at state ``x`` with the belt speeds ``vt`` (m/s)."""
         u = np.zeros(S.N_INPUT)
-        u[S.VT1L:S.VT1L + 4] = vt
+        u[S.VT1L:S.VT1L + S.N_TRACKS] = vt
         z = np.zeros(S.N_UNKNOWN)
         if not cd.solve_unknowns(self.p, x, u, S.MODE_PRESCRIBED, z):
             raise FloatingPointError("singular dynamics matrix")

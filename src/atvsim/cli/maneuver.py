@@ -158,8 +158,8 @@ def _lane_change_figure(res: Any) -> Any:
     body = res.extra["body"]
     for j in range(0, body.shape[0], max(1, body.shape[0] // 60)):
         for u in range(2):
-            c = body[j, 4 * u:4 * u + 4][[0, 1, 3, 2, 0]]
-            ax.plot(c[:, 0], c[:, 1], color="0.7", lw=0.5, label="unit outlines" if j == 0 and u == 0 else None)
+            corners = body[j, 4 * u:4 * u + 4][[0, 1, 3, 2, 0]]
+            ax.plot(corners[:, 0], corners[:, 1], color="0.7", lw=0.5, label="unit outlines" if j == 0 and u == 0 else None)
     ax.plot(res.extra["path"].x, res.extra["path"].y, "k:", lw=0.8, label="reference path")
     ax.plot(run["x1"], run["y1"], label="front CG")
     ax.plot(run["x2"], run["y2"], "--", color="C2", label="rear CG")

@@ -46,7 +46,8 @@ from . import pathfollow as pf
 from . import state as S
 from ._jit import inline
 
-# ---------------------------------------------------------------- header slots (block 70-109)
+# <generated layout steer_header: python -m atvsim.core.layoutgen --write; do not edit>
+# the steering block of the control header (hydraulics, path) (declared in atvsim.core.layout.STEER_HEADER)
 HY_MODEL = 70  #: oil model: 1 compressible (pressure states), 2 incompressible (stiff lock)
 HY_COMMAND = 71  #: 0 valve-opening profile (open loop), 1 servo on the angle reference
 HY_GAIN = 72  #: servo and stroke-end cushion gain K, 1/rad
@@ -57,7 +58,7 @@ HY_BY = 76  #: rear mount y, m
 HY_AP = 77  #: piston area, m^2
 HY_AR = 78  #: annulus area (piston minus rod), m^2
 HY_Q = 79  #: pump flow, m^3/s
-HY_PR = 80  #: relief pressure, Pa (also the scale of the pressure states)
+HY_PR = 80  #: relief pressure (also the scale of the pressure states), Pa
 HY_BETA = 81  #: effective bulk modulus, Pa
 HY_V0 = 82  #: oil volume of each line at alpha = 0, m^3
 HY_KT = 83  #: return-path conductance at full opening, m^3/(s Pa)
@@ -65,11 +66,12 @@ HY_KR = 84  #: relief (and make-up) valve conductance, m^3/(s Pa)
 HY_ALPHA_MAX = 85  #: articulation limit (stroke ends), rad
 HY_LOCK = 86  #: incompressible: lock damping c_lock, N m s/rad
 HY_STATE = 87  #: index in the state of p1 / p_relief (p2 follows), or -1
+# slots 88-89: free for the hydraulic steering
 PF_ON = 90  #: 1: the steering follows a path
 PF_OFF = 91  #: offset of the path data in c: x[n], y[n], s[n], v_limit[n]
 PF_N = 92  #: number of waypoints n
 PF_LD_MIN = 93  #: smallest lookahead distance, m
-PF_LD_TIME = 94  #: lookahead time, s (lookahead = max(min, time |v1x|))
+PF_LD_TIME = 94  #: lookahead time (lookahead = max(min, time |v1x|)), s
 PF_WINDOW = 95  #: half-width of the projection's search window around s_hat, m
 PF_S_GAIN = 96  #: pull k_s of s_hat towards the projection, 1/s
 PF_ACTUATOR = 97  #: 0 ideal servo (SERVO_* slots of atvsim.core.controls), 1 the hydraulic steering
@@ -77,7 +79,23 @@ PF_SPEED_ON = 98  #: 1: the path caps a speed hold's reference speed
 PF_PREVIEW = 99  #: preview distance of the speed cap, m
 PF_ALPHA_MAX = 100  #: articulation limit of the command, rad
 PF_STATE = 101  #: index in the state of s_hat
-BLOCK_END = 110
+# slots 102-109: free for the path follower
+BLOCK_END = 110  #: end of the steering block (= atvsim.core.controls.HEADER_SIZE)
+# </generated layout steer_header>
+# <generated layout hydraulic_states: python -m atvsim.core.layoutgen --write; do not edit>
+# the compressible hydraulic steering's states, from HY_STATE (declared in atvsim.core.layout.HYDRAULIC_STATES)
+HS_P1 = 0  #: line pressure / relief pressure (state), 1
+HS_P2 = 1  #: line pressure / relief pressure (state), 1
+N_HYDRAULIC_STATES = 2  #: states of the compressible hydraulic steering
+# </generated layout hydraulic_states>
+# <generated layout path_data: python -m atvsim.core.layoutgen --write; do not edit>
+# the path's waypoint arrays at PF_OFF in c, each PF_N long (run k at PF_OFF + k PF_N) (declared in atvsim.core.layout.PATH_DATA)
+PATH_X = 0  #: waypoint x, m
+PATH_Y = 1  #: waypoint y, m
+PATH_S = 2  #: arc length at the waypoints, m
+PATH_V = 3  #: speed limit at the waypoints (curvature_speed), m/s
+N_PATH_ARRAYS = 4  #: arrays of the path data
+# </generated layout path_data>
 
 HY_COMPRESSIBLE = 1
 HY_INCOMPRESSIBLE = 2
@@ -86,18 +104,42 @@ HY_SERVO = 1
 PF_SERVO = 0
 PF_HYDRAULIC = 1
 
-#: Outputs written by `hydraulic_outputs`, in order.
-HYDRAULIC_OUTPUTS = ("valve_opening", "p1", "p2", "F_cyl_left", "F_cyl_right", "q1", "q2", "hydraulic_power")
-#: Outputs written by `path_outputs`, in order.
-PATH_OUTPUTS = ("cross_track", "heading_error", "alpha_ref", "path_s", "speed_cap")
-N_PATH_OUTPUTS = 5
+#: Outputs written by `hydraulic_outputs` and by the path follower (`atvsim.core.controls.steer_outputs`).
+# <generated layout hydraulic_outputs: python -m atvsim.core.layoutgen --write; do not edit>
+# the hydraulic steering's outputs, from their first column (declared in atvsim.core.layout.HYDRAULIC_OUTPUTS)
+HO_VALVE_OPENING = 0  #: valve opening in [-1, 1] (> 0 feeds line 1, turning left), 1
+HO_P1 = 1  #: steering line pressure, Pa
+HO_P2 = 2  #: steering line pressure, Pa
+HO_F_CYL_LEFT = 3  #: steering cylinder force (> 0 pushing), N
+HO_F_CYL_RIGHT = 4  #: steering cylinder force (> 0 pushing), N
+HO_Q1 = 5  #: net oil inflow of a steering line, m^3/s
+HO_Q2 = 6  #: net oil inflow of a steering line, m^3/s
+HO_HYDRAULIC_POWER = 7  #: hydraulic power into the steering lines, W
+N_HYDRAULIC_OUTPUTS = 8  #: number of the hydraulic steering's outputs
+HYDRAULIC_OUTPUTS = (
+    "valve_opening", "p1", "p2", "F_cyl_left", "F_cyl_right", "q1", "q2", "hydraulic_power",
+)
+# </generated layout hydraulic_outputs>
+# <generated layout path_outputs: python -m atvsim.core.layoutgen --write; do not edit>
+# the path follower's outputs, from their first column (declared in atvsim.core.layout.PATH_OUTPUTS)
+PO_CROSS_TRACK = 0  #: cross-track error (+ left of the path), m
+PO_HEADING_ERROR = 1  #: path follower: heading error, commanded articulation, rad
+PO_ALPHA_REF = 2  #: path follower: heading error, commanded articulation, rad
+PO_PATH_S = 3  #: arc length of the projection on the path, m
+PO_SPEED_CAP = 4  #: speed cap of the path ahead, m/s
+N_PATH_OUTPUTS = 5  #: number of the path follower's outputs
+PATH_OUTPUTS = (
+    "cross_track", "heading_error", "alpha_ref", "path_s", "speed_cap",
+)
+# </generated layout path_outputs>
 
 
 @inline
 def _path(c):
     o = int(c[PF_OFF])
     n = int(c[PF_N])
-    return c[o:o + n], c[o + n:o + 2 * n], c[o + 2 * n:o + 3 * n], c[o + 3 * n:o + 4 * n]
+    return (c[o + PATH_X * n:o + PATH_Y * n], c[o + PATH_Y * n:o + PATH_S * n], c[o + PATH_S * n:o + PATH_V * n],
+            c[o + PATH_V * n:o + N_PATH_ARRAYS * n])
 
 
 @inline
@@ -171,7 +213,7 @@ def hydraulic_moment(c, xe, u):
         k = int(c[HY_STATE])
         ps = c[HY_PR]
         d1, d2 = hy.displacements(ax, ay, bx, by, ap, ar, alpha)
-        return xe[k] * ps * d1 - xe[k + 1] * ps * d2
+        return xe[k + HS_P1] * ps * d1 - xe[k + HS_P2] * ps * d2
     rate = hy.flow_limited_rate(ax, ay, bx, by, ap, ar, alpha, c[HY_Q], u)
     lo, hi = hy.moment_limits(ax, ay, bx, by, ap, ar, alpha, c[HY_PR])
     return min(hi, max(lo, c[HY_LOCK] * (rate - xe[S.DALPHA])))
@@ -191,7 +233,7 @@ def hydraulic_line_state(c, xe, u, moment):
     if int(c[HY_MODEL]) == HY_COMPRESSIBLE:
         k = int(c[HY_STATE])
         ps = c[HY_PR]
-        p1, p2 = xe[k] * ps, xe[k + 1] * ps
+        p1, p2 = xe[k + HS_P1] * ps, xe[k + HS_P2] * ps
         q1, q2 = hy.valve_flows(u, p1, p2, c[HY_Q], c[HY_PR], c[HY_KT], c[HY_KR])
         return p1, p2, q1, q2
     p1 = moment / d1 if moment > 0.0 else 0.0
@@ -209,20 +251,20 @@ def hydraulic_rates(c, xe, u, dx):
     ps = c[HY_PR]
     p1, p2, q1, q2 = hydraulic_line_state(c, xe, u, 0.0)
     dp1, dp2 = hy.pressure_rates(ax, ay, bx, by, ap, ar, xe[S.ALPHA], xe[S.DALPHA], q1, q2, c[HY_BETA], c[HY_V0])
-    dx[k] = dp1 / ps
-    dx[k + 1] = dp2 / ps
+    dx[k + HS_P1] = dp1 / ps
+    dx[k + HS_P2] = dp2 / ps
 
 
 @inline
 def hydraulic_outputs(c, xe, u, moment, out, o):
-    """`HYDRAULIC_OUTPUTS` into ``out[o:o+8]``: opening, p1, p2 (Pa), cylinder forces (N), flows (m^3/s), power (W)."""
+    """`HYDRAULIC_OUTPUTS` into ``out[o:o+N_HYDRAULIC_OUTPUTS]``: opening, p1, p2 (Pa), cylinder forces (N), flows (m^3/s), power (W)."""
     p1, p2, q1, q2 = hydraulic_line_state(c, xe, u, moment)
     fl, fr = hy.cylinder_forces(p1, p2, c[HY_AP], c[HY_AR])
-    out[o] = u
-    out[o + 1] = p1
-    out[o + 2] = p2
-    out[o + 3] = fl
-    out[o + 4] = fr
-    out[o + 5] = q1
-    out[o + 6] = q2
-    out[o + 7] = hy.hydraulic_power(p1, p2, q1, q2)
+    out[o + HO_VALVE_OPENING] = u
+    out[o + HO_P1] = p1
+    out[o + HO_P2] = p2
+    out[o + HO_F_CYL_LEFT] = fl
+    out[o + HO_F_CYL_RIGHT] = fr
+    out[o + HO_Q1] = q1
+    out[o + HO_Q2] = q2
+    out[o + HO_HYDRAULIC_POWER] = hy.hydraulic_power(p1, p2, q1, q2)

@@ -29,68 +29,100 @@ from . import artsteer as AS
 from . import params as P
 from . import state as S
 from ._jit import inline, jit
+from .layout import TRACK_TAGS  # noqa: F401  (re-exported: the track tags of the per-track outputs)
 from .dynamics import N_BASIS, WORKSPACE_SIZE, load_margin_of, load_moments_at, rhs_ws, state_derivative
 from .dynamics import solve_unknowns_from_basis as solve_from_basis_inline
-from .ground import rmax, rmin
+from .ground import BASIS_TRACKS, N_THRUST_AFFINE, TH_F0, TH_MX, TH_MY, rmax, rmin
 from .kinematics import rear_velocity
 from .terradyn import belt_slip, soil_track, soil_track_shear, track_cover
 
-# header positions
+# <generated layout control_header: python -m atvsim.core.layoutgen --write; do not edit>
+# the header of the control array c (declared in atvsim.core.layout.CONTROL_HEADER)
 DRIVE_KIND = 0  #: 0 four thrust profiles, 1 PI speed hold, 2 power-limited, 3 belt speeds, 4 sprocket torques
 STEER_KIND = 1  #: 0 prescribed alpha, 1 steer-moment profile, 2 servo, 3 hydraulic, 4 path following
 KP = 2  #: speed-hold proportional gain, N/(m/s)
 KI = 3  #: speed-hold integral gain, N/m
-FEEDFORWARD = 4  #: speed-hold feedforward thrust, N (0 without)
+FEEDFORWARD = 4  #: speed-hold feedforward thrust (0 without), N
 MAX_THRUST = 5  #: speed-hold total-thrust limit, N
-FRONT_SHARE = 6  #: thrust split: fraction on the front unit
-DIFFERENTIAL = 7  #: thrust split: left/right differential
+FRONT_SHARE = 6  #: thrust split: fraction on the front unit, 1
+DIFFERENTIAL = 7  #: thrust split: left/right differential, 1
 SERVO_KP = 8  #: servo stiffness, N m/rad
 SERVO_KD = 9  #: servo damping, N m s/rad
 SERVO_MAX_MOMENT = 10  #: servo moment limit, N m
 SERVO_MAX_ANGLE = 11  #: servo reference-angle limit, rad
-OFF_FL = 12  #: offset of the front-left thrust profile (thrust drive)
-OFF_FR = 13
-OFF_RL = 14
-OFF_RR = 15
+OFF_FL = 12  #: offset of the thrust profile (thrust drive), front-left
+OFF_FR = 13  #: offset of the thrust profile (thrust drive), front-right
+OFF_RL = 14  #: offset of the thrust profile (thrust drive), rear-left
+OFF_RR = 15  #: offset of the thrust profile (thrust drive), rear-right
 OFF_SPEED = 16  #: offset of the reference-speed profile (speed hold)
 OFF_STEER = 17  #: offset of the alpha (prescribed, servo) or moment profile
-# events, each block: on (1/0), terminal (1/0), direction (-1 falling, +1 rising, 0 both), parameters
-EV_LIFT_ON = 18  #: lift-off: the load margin crosses the threshold
-EV_LIFT_TERMINAL = 19
-EV_LIFT_DIRECTION = 20
-EV_LIFT_THRESHOLD = 21
-EV_ART_ON = 22  #: articulation limit: |alpha| reaches the limit
-EV_ART_TERMINAL = 23
-EV_ART_DIRECTION = 24
-EV_ART_LIMIT = 25
-EV_STALL_ON = 26  #: stall: v1x falls below the speed after a delay
-EV_STALL_TERMINAL = 27
-EV_STALL_DIRECTION = 28
-EV_STALL_SPEED = 29
-EV_STALL_AFTER = 30
+# events, each block (EVENT_BLOCK): on, terminal, direction, then the event's parameters
+EV_LIFT_ON = 18  #: lift-off: the load margin crosses the threshold: on (1) or off (0)
+EV_LIFT_TERMINAL = 19  #: the event stops the run (1) or is recorded only (0)
+EV_LIFT_DIRECTION = 20  #: -1 falling, +1 rising, 0 both
+EV_LIFT_THRESHOLD = 21  #: load-margin threshold, 1
+EV_ART_ON = 22  #: articulation limit: |alpha| reaches the limit: on (1) or off (0)
+EV_ART_TERMINAL = 23  #: the event stops the run (1) or is recorded only (0)
+EV_ART_DIRECTION = 24  #: -1 falling, +1 rising, 0 both
+EV_ART_LIMIT = 25  #: articulation limit, rad
+EV_STALL_ON = 26  #: stall: v1x falls below the speed after a delay: on (1) or off (0)
+EV_STALL_TERMINAL = 27  #: the event stops the run (1) or is recorded only (0)
+EV_STALL_DIRECTION = 28  #: -1 falling, +1 rising, 0 both
+EV_STALL_SPEED = 29  #: stall speed, m/s
+EV_STALL_AFTER = 30  #: time before which no stall counts, s
 OFF_POWER = 31  #: offset of the power profile (power drive)
 MIN_SPEED = 32  #: power drive: the speed below which the thrust no longer rises, m/s
-DRIVE_STATES = 33  #: index in the state of the drive's own states (appended after the base state), or -1
+DRIVE_STATES = 33  #: index in the state of the drive's own states (after the base state), or -1
 STEER_STATES = 34  #: index in the state of the steering's own states, or -1
 DRIVE_N_OUTPUTS = 35  #: number of the drive's own outputs (columns after the base outputs)
 STEER_N_OUTPUTS = 36  #: number of the steering's own outputs (after the drive's)
-#: Header slots 37-69 are reserved for the drive modes of the terramechanics (belt speeds, sprocket
-#: torques), 70-109 for the steering modes of the real vehicle (hydraulic cylinders, path following).
-DRIVE_BLOCK = 37
+DRIVE_BLOCK = 37  #: first slot of the drive modes of the terramechanics (to STEER_BLOCK)
 # drive modes on soil (terramechanics): the tracks are driven through their belts
-ACTUATOR = 37  #: speed hold: what the PI acts through (ACTUATOR_THRUST, ACTUATOR_BELT_SPEED, ACTUATOR_TORQUE)
-OFF_TRACK_FL = 38  #: offset of the front-left track's profile: belt speed (m/s) or sprocket torque (N m)
-OFF_TRACK_FR = 39
-OFF_TRACK_RL = 40
-OFF_TRACK_RR = 41
-BELT_RATIO_FL = 42  #: speed hold through the belts: each belt's speed is this factor x the commanded speed
-BELT_RATIO_FR = 43
-BELT_RATIO_RL = 44
-BELT_RATIO_RR = 45
+ACTUATOR = 37  #: speed hold: what the PI acts through (ACTUATOR_THRUST, _BELT_SPEED, _TORQUE)
+OFF_TRACK_FL = 38  #: offset of the track's profile: belt speed (m/s) or sprocket torque (N m), front-left
+OFF_TRACK_FR = 39  #: offset of the track's profile: belt speed (m/s) or sprocket torque (N m), front-right
+OFF_TRACK_RL = 40  #: offset of the track's profile: belt speed (m/s) or sprocket torque (N m), rear-left
+OFF_TRACK_RR = 41  #: offset of the track's profile: belt speed (m/s) or sprocket torque (N m), rear-right
+BELT_RATIO_FL = 42  #: speed hold through the belts: belt speed over the commanded speed, front-left, 1
+BELT_RATIO_FR = 43  #: speed hold through the belts: belt speed over the commanded speed, front-right, 1
+BELT_RATIO_RL = 44  #: speed hold through the belts: belt speed over the commanded speed, rear-left, 1
+BELT_RATIO_RR = 45  #: speed hold through the belts: belt speed over the commanded speed, rear-right, 1
 MAX_BELT_SPEED = 46  #: speed hold through the belts: limit of the commanded belt speed, m/s
 MAX_TORQUE = 47  #: speed hold through the sprockets: limit of the total sprocket torque, N m
-STEER_BLOCK = 70
-HEADER_SIZE = 110
+# slots 48-69: free for further drive modes
+STEER_BLOCK = 70  #: first slot of the steering modes of the real vehicle (atvsim.core.artsteer)
+# slots 70-109: the steering block, declared in STEER_HEADER (atvsim.core.artsteer)
+HEADER_SIZE = 110  #: length of the header; the profiles and the path follow it
+# </generated layout control_header>
+# <generated layout event_block: python -m atvsim.core.layoutgen --write; do not edit>
+# one event's block in the header, from its first slot (EVENT_BASE) (declared in atvsim.core.layout.EVENT_BLOCK)
+EVENT_ON = 0  #: on (1) or off (0)
+EVENT_TERMINAL = 1  #: the event stops the run (1)
+EVENT_DIRECTION = 2  #: -1 falling, +1 rising, 0 both
+EVENT_PARAMETERS = 3  #: first of the event's own parameters
+# </generated layout event_block>
+# <generated layout profile: python -m atvsim.core.layoutgen --write; do not edit>
+# a profile at its offset o in c (relative slots) (declared in atvsim.core.layout.PROFILE)
+PROFILE_KIND = 0  #: PROFILE_PWL or PROFILE_SINE
+# piecewise linear: n knots, times at PWL_KNOTS, then the n values
+PWL_N = 1  #: number of knots n
+PWL_KNOTS = 2  #: first knot time (n times, then n values)
+# </generated layout profile>
+# <generated layout sine: python -m atvsim.core.layoutgen --write; do not edit>
+# a sine profile at its offset o in c (relative slots) (declared in atvsim.core.layout.SINE)
+SINE_AMPLITUDE = 1  #: amplitude, unit of the profile
+SINE_PERIOD = 2  #: period, s
+SINE_OFFSET = 3  #: offset, unit of the profile
+SINE_PHASE = 4  #: phase, rad
+SINE_SIZE = 5  #: slots of a sine profile
+# </generated layout sine>
+# <generated layout profile_values: python -m atvsim.core.layoutgen --write; do not edit>
+# the columns of eval_profile's output (declared in atvsim.core.layout.PROFILE_VALUES)
+PV_VALUE = 0  #: the profile's value
+PV_RATE = 1  #: its first time derivative
+PV_ACCELERATION = 2  #: its second time derivative
+N_PROFILE_VALUES = 3  #: columns of eval_profile's output
+# </generated layout profile_values>
 assert AS.HY_MODEL == STEER_BLOCK and AS.BLOCK_END == HEADER_SIZE  # the steering block of atvsim.core.artsteer
 
 N_EVENTS = 3
@@ -113,12 +145,30 @@ ACTUATOR_TORQUE = 2
 
 #: The outputs of the drives on soil (`soil_outputs`), per track (1L, 1R, 2L, 2R) and then for the
 #: vehicle; a drive on soil declares them in this order.
-TRACK_TAGS = ("1L", "1R", "2L", "2R")
-SOIL_TRACK_OUTPUTS = ("slip", "belt_speed", "thrust", "compaction", "sinkage", "sprocket_torque",
-                      "sprocket_power")
-SOIL_VEHICLE_OUTPUTS = ("drawbar_pull", "tractive_efficiency", "sprocket_power", "sliding_power",
-                        "compaction_power")
-SOIL_OUTPUT_NAMES = tuple(f"{q}_{t}" for q in SOIL_TRACK_OUTPUTS for t in TRACK_TAGS) + SOIL_VEHICLE_OUTPUTS
+# <generated layout soil_outputs: python -m atvsim.core.layoutgen --write; do not edit>
+# the outputs of the drives on soil, from their first column (declared in atvsim.core.layout.SOIL_OUTPUTS)
+SO_SLIP = 0  #: track slip (vt - v) / max(|vt|, |v|); 1 - v / vt when driving (4 slots, one per track 1L 1R 2L 2R), 1
+SO_BELT_SPEED = 4  #: belt speed relative to the body (4 slots, one per track 1L 1R 2L 2R), m/s
+SO_THRUST = 8  #: shear thrust of the soil on the track (4 slots, one per track 1L 1R 2L 2R), N
+SO_COMPACTION = 12  #: Bekker compaction resistance of the track (4 slots, one per track 1L 1R 2L 2R), N
+SO_SINKAGE = 16  #: Bekker sinkage of the track (4 slots, one per track 1L 1R 2L 2R), m
+SO_SPROCKET_TORQUE = 20  #: sprocket torque (4 slots, one per track 1L 1R 2L 2R), N m
+SO_SPROCKET_POWER = 24  #: sprocket power (4 slots, one per track 1L 1R 2L 2R), W
+SO_DRAWBAR_PULL = 28  #: net longitudinal ground force of the four tracks (shear - compaction), N
+SO_TRACTIVE_EFFICIENCY = 29  #: power of the ground forces on the hulls / sprocket power (0 where either is not positive), 1
+SO_SPROCKET_POWER_TOTAL = 30  #: total sprocket power, W
+SO_SLIDING_POWER = 31  #: power dissipated by the belts' sliding over the soil, W
+SO_COMPACTION_POWER = 32  #: power spent on compaction, W
+N_SOIL_OUTPUT = 33  #: number of the soil drives' outputs
+SOIL_OUTPUT_NAMES = (
+    "slip_1L", "slip_1R", "slip_2L", "slip_2R", "belt_speed_1L", "belt_speed_1R", "belt_speed_2L",
+    "belt_speed_2R", "thrust_1L", "thrust_1R", "thrust_2L", "thrust_2R", "compaction_1L", "compaction_1R",
+    "compaction_2L", "compaction_2R", "sinkage_1L", "sinkage_1R", "sinkage_2L", "sinkage_2R",
+    "sprocket_torque_1L", "sprocket_torque_1R", "sprocket_torque_2L", "sprocket_torque_2R",
+    "sprocket_power_1L", "sprocket_power_1R", "sprocket_power_2L", "sprocket_power_2R", "drawbar_pull",
+    "tractive_efficiency", "sprocket_power", "sliding_power", "compaction_power",
+)
+# </generated layout soil_outputs>
 STEER_PRESCRIBED = 0
 STEER_MOMENT = 1
 STEER_SERVO = 2
@@ -129,15 +179,15 @@ STEER_PATH = 4  #: path following (`atvsim.core.artsteer`), on an ideal servo or
 @inline
 def profile_at(c, o, t):
     """(value, first derivative, second derivative) at time ``t`` of the profile stored at offset ``o``."""
-    kind = int(c[o])
+    kind = int(c[o + PROFILE_KIND])
     if kind == PROFILE_SINE:
-        amp, period, off, phase = c[o + 1], c[o + 2], c[o + 3], c[o + 4]
+        amp, period, off, phase = c[o + SINE_AMPLITUDE], c[o + SINE_PERIOD], c[o + SINE_OFFSET], c[o + SINE_PHASE]
         w = 2.0 * math.pi / period
         arg = w * t + phase
         return off + amp * math.sin(arg), amp * w * math.cos(arg), -amp * w * w * math.sin(arg)
-    n = int(c[o + 1])
-    ot = o + 2
-    ov = o + 2 + n
+    n = int(c[o + PWL_N])
+    ot = o + PWL_KNOTS
+    ov = o + PWL_KNOTS + n
     # i = number of knots <= t, minus 1 (bisect_right)
     lo, hi = 0, n
     while lo < hi:
@@ -150,9 +200,9 @@ def profile_at(c, o, t):
     if i < 0:
         return c[ov], 0.0, 0.0
     if i >= n - 1:
-        return c[ov + n - 1], 0.0, 0.0
-    dt = c[ot + i + 1] - c[ot + i]
-    slope = (c[ov + i + 1] - c[ov + i]) / dt if dt > 0.0 else 0.0
+        return c[ov + n - 1], 0.0, 0.0  # not a slot: the last knot's value
+    dt = c[ot + i + 1] - c[ot + i]  # not a slot: the next knot
+    slope = (c[ov + i + 1] - c[ov + i]) / dt if dt > 0.0 else 0.0  # not a slot: the next knot
     return c[ov + i] + slope * (t - c[ot + i]), slope, 0.0
 
 
@@ -192,7 +242,7 @@ def inputs(p, c, t, xe, u):
         aref, _, _, _, _, cap = AS.path_command(p, c, xe.real)
     dk = int(c[DRIVE_KIND])
     ib = belt_states(c)
-    for k in range(4):
+    for k in range(S.N_TRACKS):
         u[S.VT1L + k] = xe[ib + k] if ib >= 0 else 0.0
         u[S.TQ1L + k] = 0.0
     if dk == DRIVE_THRUST:
@@ -212,7 +262,7 @@ def inputs(p, c, t, xe, u):
             vmax = c[MAX_BELT_SPEED]
             cmd = rmin(rmax(ref + total, -vmax), vmax)
             u[S.T1L] = u[S.T1R] = u[S.T2L] = u[S.T2R] = 0.0
-            for k in range(4):
+            for k in range(S.N_TRACKS):
                 u[S.VT1L + k] = c[BELT_RATIO_FL + k] * cmd
         elif act == ACTUATOR_TORQUE:  # total sprocket torque from the PI, shared like a thrust
             mt = c[MAX_TORQUE]
@@ -231,11 +281,11 @@ def inputs(p, c, t, xe, u):
     # --8<-- [end:power-law]
     elif dk == DRIVE_TRACK_SPEED:
         u[S.T1L] = u[S.T1R] = u[S.T2L] = u[S.T2R] = 0.0
-        for k in range(4):
+        for k in range(S.N_TRACKS):
             u[S.VT1L + k] = profile_at(c, int(c[OFF_TRACK_FL + k]), t)[0]
     elif dk == DRIVE_TORQUE:
         u[S.T1L] = u[S.T1R] = u[S.T2L] = u[S.T2R] = 0.0
-        for k in range(4):
+        for k in range(S.N_TRACKS):
             u[S.TQ1L + k] = profile_at(c, int(c[OFF_TRACK_FL + k]), t)[0]
     u[S.STEER_MOMENT] = 0.0
     u[S.DDALPHA] = 0.0
@@ -302,7 +352,7 @@ def belt_rates(p, c, xe, u, z, basis, dx):
 
     Each track: ``J domega/dt = T - r F_x`` with ``v_t = r omega``, so
     ``dv_t/dt = r (T - r F_x) / J``; ``F_x`` is the track's shear thrust at the solved load
-    moments (its affine form is in ``basis[18:30]``, `atvsim.core.terradyn.soil_basis`). The
+    moments (its affine form is in ``basis[BASIS_TRACKS:N_BASIS]``, `atvsim.core.terradyn.soil_basis`). The
     compaction resistance acts on the running gear, not through the sprocket. A closed belt
     loop has no net momentum relative to the hull, so the hull equations see the belts only
     through the shear forces.
@@ -313,12 +363,12 @@ def belt_rates(p, c, xe, u, z, basis, dx):
     dda = u[S.DDALPHA] if mode_of(c) == S.MODE_PRESCRIBED else z[S.DDALPHA_OR_M]
     mx1, my1, mx2, my2, _, _, _, _ = load_moments_at(p, xe, z[S.DV1X], z[S.DV1Y], z[S.DW1], dda,
                                                      z[S.JOINT_FX], z[S.JOINT_FY])
-    for k in range(4):
-        unit = k // 2
+    for k in range(S.N_TRACKS):
+        unit = k // S.TRACKS_PER_UNIT
         mx = mx1 if unit == 0 else mx2
         my = my1 if unit == 0 else my2
-        o = 18 + 3 * k
-        fx = basis[o] + mx * basis[o + 1] + my * basis[o + 2]
+        o = BASIS_TRACKS + N_THRUST_AFFINE * k
+        fx = basis[o + TH_F0] + mx * basis[o + TH_MX] + my * basis[o + TH_MY]
         q = unit * P.SOIL_UNIT_STRIDE
         r = p[q + P.SPROCKET_RADIUS1]
         dx[ib + k] = r * (u[S.TQ1L + k] - r * fx) / p[q + P.TRACK_INERTIA1]
@@ -391,22 +441,22 @@ def sprocket_power(p, c, xe, u, z):
     """
     total = 0.0
     if belt_states(c) >= 0:
-        for k in range(4):
-            total += u[S.TQ1L + k] * u[S.VT1L + k] / p[(k // 2) * P.SOIL_UNIT_STRIDE + P.SPROCKET_RADIUS1]
+        for k in range(S.N_TRACKS):
+            total += u[S.TQ1L + k] * u[S.VT1L + k] / p[(k // S.TRACKS_PER_UNIT) * P.SOIL_UNIT_STRIDE + P.SPROCKET_RADIUS1]
         return total
     dda = u[S.DDALPHA] if mode_of(c) == S.MODE_PRESCRIBED else z[S.DDALPHA_OR_M]
     mx1, my1, mx2, my2, _, _, _, _ = load_moments_at(p, xe, z[S.DV1X], z[S.DV1Y], z[S.DW1], dda,
                                                      z[S.JOINT_FX], z[S.JOINT_FY])
     v1x, v1y, w1 = xe[S.V1X], xe[S.V1Y], xe[S.W1]
     v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, xe[S.ALPHA], xe[S.DALPHA], p[P.L1H], p[P.L2H])
-    for k in range(4):
-        side = 1.0 if k % 2 == 0 else -1.0
+    for k in range(S.N_TRACKS):
+        side = 1.0 if k % S.TRACKS_PER_UNIT == 0 else -1.0
         vt = u[S.VT1L + k]
         if k < 2:
             vx, vy, w, mx, my = v1x, v1y, w1, mx1, my1
         else:
             vx, vy, w, mx, my = v2x, v2y, w2, mx2, my2
-        fx, _, _ = soil_track_shear(p, k // 2, vx, vy, w, vt, side, mx, my)
+        fx, _, _ = soil_track_shear(p, k // S.TRACKS_PER_UNIT, vx, vy, w, vt, side, mx, my)
         total += fx * vt
     return total
 
@@ -435,9 +485,9 @@ def soil_outputs(p, c, xe, u, z, out, o):
     hb = 0.5 * p[P.B]
     torque_drive = belt_states(c) >= 0
     dp = ptot = slide = comp = pbody = 0.0
-    for k in range(4):
-        unit = k // 2
-        side = 1.0 if k % 2 == 0 else -1.0
+    for k in range(S.N_TRACKS):
+        unit = k // S.TRACKS_PER_UNIT
+        side = 1.0 if k % S.TRACKS_PER_UNIT == 0 else -1.0
         if unit == 0:
             vx, vy, w, mx, my = v1x, v1y, w1, mx1, my1
         else:
@@ -449,24 +499,24 @@ def soil_outputs(p, c, xe, u, z, out, o):
         vline = vx - w * side * hb
         tq = u[S.TQ1L + k] if torque_drive else r * fx
         pw = tq * vt / r
-        out[o + k] = belt_slip(vt, vline)
-        out[o + 4 + k] = vt
-        out[o + 8 + k] = fx
-        out[o + 12 + k] = rc
-        out[o + 16 + k] = zk
-        out[o + 20 + k] = tq
-        out[o + 24 + k] = pw
+        out[o + SO_SLIP + k] = belt_slip(vt, vline)
+        out[o + SO_BELT_SPEED + k] = vt
+        out[o + SO_THRUST + k] = fx
+        out[o + SO_COMPACTION + k] = rc
+        out[o + SO_SINKAGE + k] = zk
+        out[o + SO_SPROCKET_TORQUE + k] = tq
+        out[o + SO_SPROCKET_POWER + k] = pw
         dp += fx + fxc
         pwall = fyw * vy + mzw * w
         pbody += fx * vx + fy * vy + mz * w + fxc * vline + pwall
         ptot += pw
         slide += diss
         comp -= fxc * vline + pwall
-    out[o + 28] = dp
-    out[o + 29] = pbody / ptot if (ptot > 0.0 and pbody > 0.0) else 0.0
-    out[o + 30] = ptot
-    out[o + 31] = slide
-    out[o + 32] = comp
+    out[o + SO_DRAWBAR_PULL] = dp
+    out[o + SO_TRACTIVE_EFFICIENCY] = pbody / ptot if (ptot > 0.0 and pbody > 0.0) else 0.0
+    out[o + SO_SPROCKET_POWER_TOTAL] = ptot
+    out[o + SO_SLIDING_POWER] = slide
+    out[o + SO_COMPACTION_POWER] = comp
 
 
 @inline
@@ -504,11 +554,11 @@ def steer_outputs(p, c, t, xe, u, z, out, o):
         AS.hydraulic_outputs(c, xe.real, AS.valve_opening(c, xe[S.ALPHA].real, cmd, cmd), u[S.STEER_MOMENT], out, o)
     elif sk == STEER_PATH:
         aref, e, he, sp, _, cap = AS.path_command(p, c, xe.real)
-        out[o] = e
-        out[o + 1] = he
-        out[o + 2] = aref
-        out[o + 3] = sp
-        out[o + 4] = cap
+        out[o + AS.PO_CROSS_TRACK] = e
+        out[o + AS.PO_HEADING_ERROR] = he
+        out[o + AS.PO_ALPHA_REF] = aref
+        out[o + AS.PO_PATH_S] = sp
+        out[o + AS.PO_SPEED_CAP] = cap
         if int(c[AS.PF_ACTUATOR]) == AS.PF_HYDRAULIC:
             AS.hydraulic_outputs(c, xe.real, AS.valve_opening(c, xe[S.ALPHA].real, 0.0, aref), u[S.STEER_MOMENT], out,
                                  o + AS.N_PATH_OUTPUTS)
@@ -517,7 +567,7 @@ def steer_outputs(p, c, t, xe, u, z, out, o):
 @inline
 def event_active(c, k):
     """Whether event ``k`` is switched on in the control array."""
-    return c[EVENT_BASE[k]] > 0.5
+    return c[EVENT_BASE[k] + EVENT_ON] > 0.5
 
 
 # ------------------------------------------------------------------ compiled entry points for Python callers
@@ -526,9 +576,9 @@ def eval_profile(c, o, t, out):
     """Value, rate and second derivative of the profile at offset ``o`` at the times ``t`` (into ``out`` (n, 3))."""
     for i in range(t.shape[0]):
         a, b, d = profile_at(c, o, t[i])
-        out[i, 0] = a
-        out[i, 1] = b
-        out[i, 2] = d
+        out[i, PV_VALUE] = a
+        out[i, PV_RATE] = b
+        out[i, PV_ACCELERATION] = d
 
 
 @jit

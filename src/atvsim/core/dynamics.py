@@ -43,6 +43,7 @@ import numpy as np
 from . import params as P
 from . import state as S
 from ._jit import borrow, cos, inline, jit, sin
+from .ground import BASIS_FRONT, BASIS_REAR, BASIS_TRACKS, N_AFFINE, N_BASIS  # noqa: F401  (N_BASIS re-exported)
 from .ground import firm_wheel_load, soft_pressure, track_forces, track_forces_affine, unit_min_load_margin
 from .kinematics import rear_velocity
 from .linalg import lu_factor, lu_solve
@@ -51,20 +52,16 @@ from .slope import normal_gravity, slope_gravity
 from .terradyn import TRACK_BASIS, soil_basis, soil_load_margin, soil_track_force, soil_track_shear, track_cover
 
 
-#: Floats of the ground basis: 9 per unit (`ground_basis`), then on soil the per-track shear thrust
-#: (`atvsim.core.terradyn.soil_basis`, 6 per unit) the belt and sprocket equations read.
-N_BASIS = 18 + 2 * TRACK_BASIS
-
 
 @inline
 def ground_basis(p, unit, vx, vy, w, vtl, vtr, cl, cr, out, o):
-    """Ground force (Fx, Fy, Mz) of ``unit`` as an affine function of the load moments, into out[o:o+9].
+    """Ground force (Fx, Fy, Mz) of ``unit`` as an affine function of the load moments, into out[o:o+N_AFFINE].
 
     ``out[o:o+3]`` is the force at (Mx, My) = (0, 0), ``out[o+3:o+6]`` its
     derivative with respect to Mx and ``out[o+6:o+9]`` with respect to My
     (one pass over the contact, `atvsim.core.ground.track_forces_affine`).
     On soil the force depends on the belt speeds ``vtl``, ``vtr`` of the unit's tracks
-    (m/s) and the per-track shear thrust goes to ``out[18 + 6 unit:]``
+    (m/s) and the per-track shear thrust goes to ``out[BASIS_TRACKS + TRACK_BASIS unit:]``
     (`atvsim.core.terradyn.soil_basis`; real part only: the soil law is not complex-step
     differentiable); ``cl``, ``cr`` are its tracks' covered fractions by a rut
     (`atvsim.core.terradyn.track_cover`).
@@ -72,13 +69,14 @@ def ground_basis(p, unit, vx, vy, w, vtl, vtr, cl, cr, out, o):
     m, _, _, L, _, n = unit_block(p, unit)
     kind = int(p[P.TERRAIN_KIND])
     if kind == P.TERRAIN_SOIL:
-        soil_basis(p, unit, vx.real, vy.real, w.real, vtl.real, vtr.real, cl, cr, out, o, 18 + TRACK_BASIS * unit)
+        soil_basis(p, unit, vx.real, vy.real, w.real, vtl.real, vtr.real, cl, cr, out, o,
+                   BASIS_TRACKS + TRACK_BASIS * unit)
         return
     g, B = normal_gravity(p), p[P.B]
     cl, cn, eps = p[P.C_LAT], p[P.C_LON], p[P.EPS]
     a = track_forces_affine(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, 1.0)
     b = track_forces_affine(kind, m, g, L, n, B, cl, cn, eps, vx, vy, w, -1.0)
-    for i in range(9):
+    for i in range(N_AFFINE):
         out[o + i] = a[i] + b[i]
 
 
@@ -99,7 +97,7 @@ def solve_small(a, o, b, n, piv, po):
 def fill_basis(p, x, u, basis):
     """Ground-force basis of both units at state ``x`` and inputs ``u`` (the belt speeds on soil).
 
-    ``basis`` holds `N_BASIS` floats (18 off soil are enough: the rest is not written).
+    ``basis`` holds `N_BASIS` floats (`BASIS_FIRM` off soil are enough: the rest is not written).
     """
     v1x, v1y, w1 = x[S.V1X], x[S.V1Y], x[S.W1]
     v2x, v2y, w2 = rear_velocity(v1x, v1y, w1, x[S.ALPHA], x[S.DALPHA], p[P.L1H], p[P.L2H])
@@ -111,8 +109,8 @@ def fill_basis(p, x, u, basis):
         c2l, c2r = track_cover(p, 1, 1.0, fx, fy, fw, a), track_cover(p, 1, -1.0, fx, fy, fw, a)
     else:
         vl1 = vr1 = vl2 = vr2 = 0.0
-    ground_basis(p, 0, v1x, v1y, w1, vl1, vr1, c1l, c1r, basis, 0)
-    ground_basis(p, 1, v2x, v2y, w2, vl2, vr2, c2l, c2r, basis, 9)
+    ground_basis(p, 0, v1x, v1y, w1, vl1, vr1, c1l, c1r, basis, BASIS_FRONT)
+    ground_basis(p, 1, v2x, v2y, w2, vl2, vr2, c2l, c2r, basis, BASIS_REAR)
 
 
 @inline
@@ -124,11 +122,14 @@ def solve_unknowns_from_basis(p, x, u, mode, basis, z):
 
 #: Scratch floats needed by `solve_unknowns_ws` (after an 18-float ground basis):
 #: the 6x6 matrix (row by row, LU-factored after a solve), two residuals, six pivot rows.
-WORKSPACE_SIZE = 36 + 12 + 6
-WS_MATRIX = 0
-WS_R0 = 36
-WS_R1 = 42
-WS_PIV = 48
+# <generated layout workspace: python -m atvsim.core.layoutgen --write; do not edit>
+# the scratch of solve_unknowns_ws (after the ground basis) (declared in atvsim.core.layout.WORKSPACE)
+WS_MATRIX = 0  #: the 6x6 system matrix, row by row (LU-factored after a solve) (36 slots)
+WS_R0 = 36  #: the residual at z = 0 (6 slots)
+WS_R1 = 42  #: the second residual (6 slots)
+WS_PIV = 48  #: the pivot rows (6 slots)
+WORKSPACE_SIZE = 54  #: scratch floats of solve_unknowns_ws
+# </generated layout workspace>
 #: ``rhs_ws``'s scratch size (the ground basis, then the solve's scratch).
 RHS_WS_SIZE = N_BASIS + WORKSPACE_SIZE
 
@@ -475,10 +476,10 @@ def soil_track_thrusts(p, x, u, mode, z, out):
     mx1, my1, mx2, my2, _, _, _, _ = load_moments_at(p, x, z[S.DV1X], z[S.DV1Y], z[S.DW1], dda,
                                                      z[S.JOINT_FX], z[S.JOINT_FY])
     v2x, v2y, w2 = rear_velocity(x[S.V1X], x[S.V1Y], x[S.W1], x[S.ALPHA], x[S.DALPHA], p[P.L1H], p[P.L2H])
-    for k in range(4):
-        side = 1.0 if k % 2 == 0 else -1.0
+    for k in range(S.N_TRACKS):
+        side = 1.0 if k % S.TRACKS_PER_UNIT == 0 else -1.0
         if k < 2:
             vx, vy, w, mx, my = x[S.V1X], x[S.V1Y], x[S.W1], mx1, my1
         else:
             vx, vy, w, mx, my = v2x, v2y, w2, mx2, my2
-        out[k] = soil_track_shear(p, k // 2, vx, vy, w, u[S.VT1L + k], side, mx, my)[0]
+        out[k] = soil_track_shear(p, k // S.TRACKS_PER_UNIT, vx, vy, w, u[S.VT1L + k], side, mx, my)[0]

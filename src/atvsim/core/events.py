@@ -32,15 +32,23 @@ from . import runinfo as R
 from ._jit import inline, jit
 from .steppers import dense_eval, evaluate
 
+# <generated layout event_record: python -m atvsim.core.layoutgen --write; do not edit>
+# one row of the event records ev_out (declared in atvsim.core.layout.EVENT_RECORD)
+REC_EVENT = 0  #: event id (EVENT_LIFT_OFF, EVENT_ARTICULATION_LIMIT, EVENT_STALL)
+REC_TIME = 1  #: time of the event, s
+REC_TERMINAL = 2  #: 1 if the event stopped the run
+N_RECORD = 3  #: columns of ev_out
+# </generated layout event_record>
+
 
 @inline
 def event_terminal(c, k):
-    return c[C.EVENT_BASE[k] + 1] > 0.5
+    return c[C.EVENT_BASE[k] + C.EVENT_TERMINAL] > 0.5
 
 
 @inline
 def event_direction(c, k):
-    return c[C.EVENT_BASE[k] + 2]
+    return c[C.EVENT_BASE[k] + C.EVENT_DIRECTION]
 
 
 @inline
@@ -86,9 +94,9 @@ def record(c, k, te, ev_out, info):
     """Append event ``k`` at time ``te`` to ``ev_out`` (while there is room)."""
     n_ev = int(info[R.INFO_N_EVENTS])
     if n_ev < ev_out.shape[0]:
-        ev_out[n_ev, 0] = k
-        ev_out[n_ev, 1] = te
-        ev_out[n_ev, 2] = 1.0 if event_terminal(c, k) else 0.0
+        ev_out[n_ev, REC_EVENT] = k
+        ev_out[n_ev, REC_TIME] = te
+        ev_out[n_ev, REC_TERMINAL] = 1.0 if event_terminal(c, k) else 0.0
         info[R.INFO_N_EVENTS] = n_ev + 1
 
 

@@ -32,6 +32,36 @@ from __future__ import annotations
 
 from ._jit import inline
 
+# <generated layout affine: python -m atvsim.core.layoutgen --write; do not edit>
+# an affine ground force (Fx, Fy, Mz) in the load moments (Mx, My): 9 floats (declared in atvsim.core.layout.AFFINE)
+AF_FX = 0  #: Fx at Mx = My = 0, N
+AF_FY = 1  #: Fy at Mx = My = 0, N
+AF_MZ = 2  #: Mz at Mx = My = 0, N m
+AF_FX_MX = 3  #: dFx/dMx, 1/m
+AF_FY_MX = 4  #: dFy/dMx, 1/m
+AF_MZ_MX = 5  #: dMz/dMx, 1
+AF_FX_MY = 6  #: dFx/dMy, 1/m
+AF_FY_MY = 7  #: dFy/dMy, 1/m
+AF_MZ_MY = 8  #: dMz/dMy, 1
+N_AFFINE = 9  #: floats of an affine force
+# </generated layout affine>
+# <generated layout thrust_affine: python -m atvsim.core.layoutgen --write; do not edit>
+# one track's shear thrust Fx, affine in (Mx, My): 3 floats (declared in atvsim.core.layout.THRUST_AFFINE)
+TH_F0 = 0  #: Fx at Mx = My = 0, N
+TH_MX = 1  #: dFx/dMx, 1/m
+TH_MY = 2  #: dFx/dMy, 1/m
+N_THRUST_AFFINE = 3  #: floats of an affine thrust
+# </generated layout thrust_affine>
+#: The ground basis of one evaluation: an affine force per unit, then on soil the per-track thrusts.
+# <generated layout basis: python -m atvsim.core.layoutgen --write; do not edit>
+# the ground basis of one evaluation (BASIS rows of the output table) (declared in atvsim.core.layout.BASIS)
+BASIS_FRONT = 0  #: the front unit's affine ground force (AFFINE) (9 slots)
+BASIS_REAR = 9  #: the rear unit's affine ground force (AFFINE) (9 slots)
+BASIS_FIRM = 18  #: floats of the basis off soil
+BASIS_TRACKS = 18  #: on soil: per-track thrust bases, front unit then rear (TRACK_BASIS each) (12 slots)
+N_BASIS = 30  #: floats of the ground basis
+# </generated layout basis>
+
 
 @inline
 def rmin(a, b):

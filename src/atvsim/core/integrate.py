@@ -56,7 +56,6 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from . import controls as C
-from . import state as S
 from ._jit import as_readonly, as_writable, borrow, inline, jit, keep_alive, numba_threads
 from .events import (any_crossed, before_start, event_active, event_direction, event_values, point_events,
                      step_events)
@@ -78,6 +77,36 @@ __all__ = [
 ]
 
 #: The core code of each method: its position in `atvsim.core.steppers.REGISTRY`.
+#: The rows of the state-sized and the event scratch of a run (`new_scratch`).
+# <generated layout vectors: python -m atvsim.core.layoutgen --write; do not edit>
+# the rows of the integrators' state-sized scratch (vec_o) (declared in atvsim.core.layout.VECTORS)
+VEC_X = 0  #: state at the step start
+VEC_XN = 1  #: state at the step end
+VEC_F0 = 2  #: derivative at the step start
+VEC_F1 = 3  #: derivative at the step end
+VEC_XE = 4  #: effective state
+VEC_YE = 5  #: event locator: state
+VEC_FE = 6  #: event locator: derivative
+VEC_XE_E = 7  #: event locator: effective state
+N_VECTORS = 8  #: rows of vec_o
+# </generated layout vectors>
+# <generated layout event_rows: python -m atvsim.core.layoutgen --write; do not edit>
+# the rows of the integrators' event scratch (ev_o, N_EVENTS wide) (declared in atvsim.core.layout.EVENT_ROWS)
+EVR_G = 0  #: event values at the current point
+EVR_GN = 1  #: event values at the step end
+EVR_ORDER = 2  #: event locator: order of the events found
+EVR_TIMES = 3  #: event locator: times of the events found
+N_EVENT_ROWS = 4  #: rows of ev_o
+# </generated layout event_rows>
+# <generated layout small: python -m atvsim.core.layoutgen --write; do not edit>
+# the integrators' small scratch (small_o): inputs and unknowns, twice (declared in atvsim.core.layout.SMALL)
+SM_U = 0  #: the inputs u (N_INPUT slots)
+SM_Z = 14  #: the unknowns z (N_UNKNOWN slots)
+SM_U_E = 20  #: event locator: the inputs (N_INPUT slots)
+SM_Z_E = 34  #: event locator: the unknowns (N_UNKNOWN slots)
+N_SMALL = 40  #: floats of small_o
+# </generated layout small>
+
 METHOD_CODES = {spec.name: code for code, spec in enumerate(REGISTRY)}
 
 #: Largest and smallest factor of one step-size change.
@@ -184,24 +213,23 @@ def new_scratch(n):
     acc = np.empty(ACC_SIZE)
     for i in range(ACC_SIZE):
         acc[i] = math.nan
-    return (new_work(n), np.empty((8, n)), np.zeros((DENSE_ROWS, n)), np.zeros(2 * (S.N_INPUT + S.N_UNKNOWN)),
-            np.empty(C.RHS_WORKSPACE), np.zeros((4, C.N_EVENTS)), acc)
+    return (new_work(n), np.empty((N_VECTORS, n)), np.zeros((DENSE_ROWS, n)), np.zeros(N_SMALL),
+            np.empty(C.RHS_WORKSPACE), np.zeros((N_EVENT_ROWS, C.N_EVENTS)), acc)
 
 
 @inline
 def vector_views(vec_o, dense_o):
     """Borrowed views of `new_scratch`'s state-sized arrays: x, xn, f0, f1, xe, ye, fe, xe_e, dense."""
-    return (borrow(vec_o[0]), borrow(vec_o[1]), borrow(vec_o[2]), borrow(vec_o[3]), borrow(vec_o[4]),
-            borrow(vec_o[5]), borrow(vec_o[6]), borrow(vec_o[7]), borrow(dense_o))
+    return (borrow(vec_o[VEC_X]), borrow(vec_o[VEC_XN]), borrow(vec_o[VEC_F0]), borrow(vec_o[VEC_F1]),
+            borrow(vec_o[VEC_XE]), borrow(vec_o[VEC_YE]), borrow(vec_o[VEC_FE]), borrow(vec_o[VEC_XE_E]), borrow(dense_o))
 
 
 @inline
 def small_views(small_o, ev_o):
     """Borrowed views of `new_scratch`'s small arrays: u, z, u_e, z_e, then g, gn and the event locator's scratch."""
-    ni, nz = S.N_INPUT, S.N_UNKNOWN
-    return (borrow(small_o[0:ni]), borrow(small_o[ni : ni + nz]), borrow(small_o[ni + nz : 2 * ni + nz]),
-            borrow(small_o[2 * ni + nz : 2 * (ni + nz)]), borrow(ev_o[0]), borrow(ev_o[1]), borrow(ev_o[2]),
-            borrow(ev_o[3]))
+    return (borrow(small_o[SM_U:SM_Z]), borrow(small_o[SM_Z:SM_U_E]), borrow(small_o[SM_U_E:SM_Z_E]),
+            borrow(small_o[SM_Z_E:N_SMALL]), borrow(ev_o[EVR_G]), borrow(ev_o[EVR_GN]), borrow(ev_o[EVR_ORDER]),
+            borrow(ev_o[EVR_TIMES]))
 
 
 @inline

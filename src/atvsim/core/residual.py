@@ -15,7 +15,8 @@ from __future__ import annotations
 from . import params as P
 from . import state as S
 from ._jit import cos, inline, sin
-from .ground import rmax, rmin
+from .ground import (AF_FX, AF_FX_MX, AF_FX_MY, AF_FY, AF_FY_MX, AF_FY_MY, AF_MZ, AF_MZ_MX, AF_MZ_MY, BASIS_FRONT,
+                     BASIS_REAR, rmax, rmin)
 from .slope import slope_gravity
 
 __all__ = ["unit_block", "load_moments_at", "load_moments_cs", "centrifugal", "icr_offset", "residual",
@@ -161,12 +162,12 @@ def residual_cs(p, x, u, z, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, out):
     )
     f2x = -(ca * fx - sa * fy)
     f2y = -(sa * fx + ca * fy)
-    g1x = basis[0] + mx1 * basis[3] + my1 * basis[6]
-    g1y = basis[1] + mx1 * basis[4] + my1 * basis[7]
-    g1z = basis[2] + mx1 * basis[5] + my1 * basis[8]
-    g2x = basis[9] + mx2 * basis[12] + my2 * basis[15]
-    g2y = basis[10] + mx2 * basis[13] + my2 * basis[16]
-    g2z = basis[11] + mx2 * basis[14] + my2 * basis[17]
+    g1x = basis[BASIS_FRONT + AF_FX] + mx1 * basis[BASIS_FRONT + AF_FX_MX] + my1 * basis[BASIS_FRONT + AF_FX_MY]
+    g1y = basis[BASIS_FRONT + AF_FY] + mx1 * basis[BASIS_FRONT + AF_FY_MX] + my1 * basis[BASIS_FRONT + AF_FY_MY]
+    g1z = basis[BASIS_FRONT + AF_MZ] + mx1 * basis[BASIS_FRONT + AF_MZ_MX] + my1 * basis[BASIS_FRONT + AF_MZ_MY]
+    g2x = basis[BASIS_REAR + AF_FX] + mx2 * basis[BASIS_REAR + AF_FX_MX] + my2 * basis[BASIS_REAR + AF_FX_MY]
+    g2y = basis[BASIS_REAR + AF_FY] + mx2 * basis[BASIS_REAR + AF_FY_MX] + my2 * basis[BASIS_REAR + AF_FY_MY]
+    g2z = basis[BASIS_REAR + AF_MZ] + mx2 * basis[BASIS_REAR + AF_MZ_MX] + my2 * basis[BASIS_REAR + AF_MZ_MY]
     c1x = c1y = c2x = c2y = 0.0
     if p[P.PAPER_CENTRIFUGAL] > 0.5:  # (26), (27), (29), (30) as printed: F_ic added to m a = F
         c1x, c1y, c2x, c2y = centrifugal(p, v1x, v1y, w1, ca, sa, dalpha, dv1x, dv1y, a2x, a2y)
@@ -178,19 +179,19 @@ def residual_cs(p, x, u, z, mode, basis, ca, sa, gr1x, gr1y, gr2x, gr2y, out):
         d2 = icr_offset(v2y, w2, p[P.L2])
     # weight terms are appended last: on level ground they add exact zeros (bit-for-bit level results)
     w1x, w1y, w2x, w2y = m1 * gr1x, m1 * gr1y, m2 * gr2x, m2 * gr2y
-    out[0] = m1 * a1x - (g1x + u[S.T1L] + u[S.T1R] + fx + c1x + w1x)
-    out[1] = m1 * a1y - (g1y + fy + c1y + w1y)
-    out[2] = I1 * dw1 - (g1z - d1 * g1y + hb * (u[S.T1R] - u[S.T1L]) - (L1H + d1) * fy - d1 * c1y + msteer
+    out[S.EQ_FRONT_X] = m1 * a1x - (g1x + u[S.T1L] + u[S.T1R] + fx + c1x + w1x)
+    out[S.EQ_FRONT_Y] = m1 * a1y - (g1y + fy + c1y + w1y)
+    out[S.EQ_FRONT_YAW] = I1 * dw1 - (g1z - d1 * g1y + hb * (u[S.T1R] - u[S.T1L]) - (L1H + d1) * fy - d1 * c1y + msteer
                          - d1 * w1y)
-    out[3] = m2 * a2x - (g2x + u[S.T2L] + u[S.T2R] + f2x + c2x + w2x)
-    out[4] = m2 * a2y - (g2y + f2y + c2y + w2y)
-    out[5] = I2 * (dw1 - ddalpha) - (g2z - d2 * g2y + hb * (u[S.T2R] - u[S.T2L]) + (L2H - d2) * f2y
+    out[S.EQ_REAR_X] = m2 * a2x - (g2x + u[S.T2L] + u[S.T2R] + f2x + c2x + w2x)
+    out[S.EQ_REAR_Y] = m2 * a2y - (g2y + f2y + c2y + w2y)
+    out[S.EQ_REAR_YAW] = I2 * (dw1 - ddalpha) - (g2z - d2 * g2y + hb * (u[S.T2R] - u[S.T2L]) + (L2H - d2) * f2y
                                     - d2 * c2y - msteer - d2 * w2y)
 
 
 @inline
 def system_matrix(p, x, mode, basis, ca, sa, a, o):
-    """The matrix of the affine residual, ``A[i, k] = d residual_i / d z_k``, in closed form, into ``a[o + 6 i + k]``.
+    """The matrix of the affine residual, ``A[i, k] = d residual_i / d z_k``, in closed form, into ``a[o + n i + k]`` (``n = N_UNKNOWN``).
 
     Column ``k`` is the residual's linear part (`residual_cs` without the
     terms that do not depend on ``z``: velocity products, thrusts, the ground
@@ -257,17 +258,17 @@ def system_matrix(p, x, mode, basis, ca, sa, a, o):
         my1 = h1 * q1x + hH * e_fx
         mx2 = h2 * q2y + hH * f2y
         my2 = h2 * q2x + hH * f2x
-        g1x = mx1 * basis[3] + my1 * basis[6]
-        g1y = mx1 * basis[4] + my1 * basis[7]
-        g1z = mx1 * basis[5] + my1 * basis[8]
-        g2x = mx2 * basis[12] + my2 * basis[15]
-        g2y = mx2 * basis[13] + my2 * basis[16]
-        g2z = mx2 * basis[14] + my2 * basis[17]
+        g1x = mx1 * basis[BASIS_FRONT + AF_FX_MX] + my1 * basis[BASIS_FRONT + AF_FX_MY]
+        g1y = mx1 * basis[BASIS_FRONT + AF_FY_MX] + my1 * basis[BASIS_FRONT + AF_FY_MY]
+        g1z = mx1 * basis[BASIS_FRONT + AF_MZ_MX] + my1 * basis[BASIS_FRONT + AF_MZ_MY]
+        g2x = mx2 * basis[BASIS_REAR + AF_FX_MX] + my2 * basis[BASIS_REAR + AF_FX_MY]
+        g2y = mx2 * basis[BASIS_REAR + AF_FY_MX] + my2 * basis[BASIS_REAR + AF_FY_MY]
+        g2z = mx2 * basis[BASIS_REAR + AF_MZ_MX] + my2 * basis[BASIS_REAR + AF_MZ_MY]
         if not cen:
             c1x = c1y = c2x = c2y = 0.0 * v1x
-        a[o + k] = m1 * a1x - (g1x + e_fx + c1x)
-        a[o + n + k] = m1 * a1y - (g1y + e_fy + c1y)
-        a[o + 2 * n + k] = I1 * e_dw1 - (g1z - d1 * g1y - (L1H + d1) * e_fy - d1 * c1y + e_ms)
-        a[o + 3 * n + k] = m2 * a2x - (g2x + f2x + c2x)
-        a[o + 4 * n + k] = m2 * a2y - (g2y + f2y + c2y)
-        a[o + 5 * n + k] = I2 * (e_dw1 - e_dda) - (g2z - d2 * g2y + (L2H - d2) * f2y - d2 * c2y - e_ms)
+        a[o + S.EQ_FRONT_X * n + k] = m1 * a1x - (g1x + e_fx + c1x)
+        a[o + S.EQ_FRONT_Y * n + k] = m1 * a1y - (g1y + e_fy + c1y)
+        a[o + S.EQ_FRONT_YAW * n + k] = I1 * e_dw1 - (g1z - d1 * g1y - (L1H + d1) * e_fy - d1 * c1y + e_ms)
+        a[o + S.EQ_REAR_X * n + k] = m2 * a2x - (g2x + f2x + c2x)
+        a[o + S.EQ_REAR_Y * n + k] = m2 * a2y - (g2y + f2y + c2y)
+        a[o + S.EQ_REAR_YAW * n + k] = I2 * (e_dw1 - e_dda) - (g2z - d2 * g2y + (L2H - d2) * f2y - d2 * c2y - e_ms)

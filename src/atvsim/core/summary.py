@@ -19,11 +19,14 @@ from __future__ import annotations
 from . import controls as C
 from ._jit import jit
 
-ACC_MAX_ABS_M = 0
-ACC_MIN_MARGIN = 1
-ACC_ENERGY = 2
-ACC_POWER = 3
-ACC_SIZE = 4
+# <generated layout summary: python -m atvsim.core.layoutgen --write; do not edit>
+# the run summaries accumulated along a run (acc) (declared in atvsim.core.layout.SUMMARY)
+ACC_MAX_ABS_M = 0  #: the largest |steer moment|, N m
+ACC_MIN_MARGIN = 1  #: the smallest load margin (< 0: lift-off), 1
+ACC_ENERGY = 2  #: the integral of the track power (on soil the sprocket power), J
+ACC_POWER = 3  #: the track power at the last point, W
+ACC_SIZE = 4  #: floats of acc
+# </generated layout summary>
 
 
 @jit

@@ -64,7 +64,8 @@ import math
 from ._jit import inline, stack_array
 from .compaction import (bekker_modulus, compaction_affine_from, compaction_linearised, compaction_resistance,
                          sinkage, track_compaction_affine)
-from .ground import firm_sum_x2, firm_wheel_load
+from .ground import (AF_FX, AF_FX_MX, AF_FX_MY, AF_FY, AF_FY_MX, AF_FY_MY, AF_MZ, AF_MZ_MX, AF_MZ_MY, firm_sum_x2,
+                     firm_wheel_load)
 from .quadrature import MAX_ORDER, RULE_S, RULE_W, contact_rule, gauss_legendre, order_rule, rule_tables
 
 #: Load model: uniform along each track (lateral transfer only).
@@ -472,8 +473,7 @@ def track_terra_affine(pressure, mode, m, g, L, nw, B, b, n, kc, kphi, c, tanphi
     """
     a = track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tanphi, K, vt, vx, vy, w, side, s, ws)
     r = track_compaction_affine(m, g, L, B, b, n, kc, kphi, eps, vx, w, side)
-    return (a[0] + r[0], a[1] + r[1], a[2] + r[2], a[3] + r[3], a[4] + r[4], a[5] + r[5],
-            a[6] + r[6], a[7] + r[7], a[8] + r[8])
+    return add_affine(a, r)
 
 
 @inline
@@ -515,9 +515,17 @@ def track_shear_dissipation(pressure, mode, m, g, L, nw, B, b, c, tanphi, K, vt,
 @inline
 def apply_affine(f, Mx, My):
     """(Fx, Fy, Mz) of a 9-number affine force at the load moments (Mx, My)."""
-    return (f[0] + Mx * f[3] + My * f[6],
-            f[1] + Mx * f[4] + My * f[7],
-            f[2] + Mx * f[5] + My * f[8])
+    return (f[AF_FX] + Mx * f[AF_FX_MX] + My * f[AF_FX_MY],
+            f[AF_FY] + Mx * f[AF_FY_MX] + My * f[AF_FY_MY],
+            f[AF_MZ] + Mx * f[AF_MZ_MX] + My * f[AF_MZ_MY])
+
+
+@inline
+def add_affine(a, r):
+    """The sum of two affine forces (`atvsim.core.ground` AF_* layout), component by component."""
+    return (a[AF_FX] + r[AF_FX], a[AF_FY] + r[AF_FY], a[AF_MZ] + r[AF_MZ],
+            a[AF_FX_MX] + r[AF_FX_MX], a[AF_FY_MX] + r[AF_FY_MX], a[AF_MZ_MX] + r[AF_MZ_MX],
+            a[AF_FX_MY] + r[AF_FX_MY], a[AF_FY_MY] + r[AF_FY_MY], a[AF_MZ_MY] + r[AF_MZ_MY])
 
 
 @inline
@@ -534,8 +542,7 @@ def unit_terra_affine(pressure, mode, m, g, L, nw, B, b, n, kc, kphi, c, tanphi,
                            vx, vy, w, 1.0, s, ws)
     r = track_terra_affine(pressure, mode, m, g, L, nw, B, b, n, kc, kphi, c, tanphi, K, eps, vt_right,
                            vx, vy, w, -1.0, s, ws)
-    return (a[0] + r[0], a[1] + r[1], a[2] + r[2], a[3] + r[3], a[4] + r[4], a[5] + r[5],
-            a[6] + r[6], a[7] + r[7], a[8] + r[8])
+    return add_affine(a, r)
 
 
 @inline

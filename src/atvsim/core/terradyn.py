@@ -33,8 +33,13 @@ from . import terra as T
 from ._jit import inline
 from .slope import normal_gravity
 
-#: Floats per unit of the per-track thrust part of the ground basis: (Fx0, dFx/dMx, dFx/dMy) left, then right.
-TRACK_BASIS = 6
+#: The per-track thrust part of the ground basis, per unit: (Fx0, dFx/dMx, dFx/dMy) left, then right.
+# <generated layout track_basis: python -m atvsim.core.layoutgen --write; do not edit>
+# one unit's per-track thrust basis (THRUST_AFFINE per track) (declared in atvsim.core.layout.TRACK_BASIS)
+TB_LEFT = 0  #: the left track's affine thrust (3 slots)
+TB_RIGHT = 3  #: the right track's affine thrust (3 slots)
+TRACK_BASIS = 6  #: floats per unit of the per-track thrust basis
+# </generated layout track_basis>
 
 
 @inline
@@ -137,7 +142,7 @@ def wall_affine(p, unit, m, g, L, nw, B, eps, vx, vy, w, side):
     a = G.track_forces_affine(P.TERRAIN_SOFT, m, g, L, nw, B, cw, 0.0, eps, vx, vy, w, side)
     if int(p[P.SOIL_PRESSURE]) == T.PRESSURE_LINEAR:
         return a
-    return a[0], a[1], a[2], a[3], a[4], a[5], 0.0, 0.0, 0.0
+    return a[G.AF_FX], a[G.AF_FY], a[G.AF_MZ], a[G.AF_FX_MX], a[G.AF_FY_MX], a[G.AF_MZ_MX], 0.0, 0.0, 0.0
 
 
 @inline
@@ -177,14 +182,14 @@ def soil_basis(p, unit, vx, vy, w, vtl, vtr, cl, cr, out, o, ot):
     cd = C.compaction_affine_from(rc0, rcp, B, eps, vx, w, -1.0)
     wa = wall_affine(p, unit, m, g, L, nw, B, eps, vx, vy, w, 1.0)
     wd = wall_affine(p, unit, m, g, L, nw, B, eps, vx, vy, w, -1.0)
-    for i in range(9):
+    for i in range(G.N_AFFINE):
         out[o + i] = a[i] + d[i] + ca[i] + cd[i] + wa[i] + wd[i]
-    out[ot] = a[0]
-    out[ot + 1] = a[3]
-    out[ot + 2] = a[6]
-    out[ot + 3] = d[0]
-    out[ot + 4] = d[3]
-    out[ot + 5] = d[6]
+    out[ot + TB_LEFT + G.TH_F0] = a[G.AF_FX]
+    out[ot + TB_LEFT + G.TH_MX] = a[G.AF_FX_MX]
+    out[ot + TB_LEFT + G.TH_MY] = a[G.AF_FX_MY]
+    out[ot + TB_RIGHT + G.TH_F0] = d[G.AF_FX]
+    out[ot + TB_RIGHT + G.TH_MX] = d[G.AF_FX_MX]
+    out[ot + TB_RIGHT + G.TH_MY] = d[G.AF_FX_MY]
 
 
 @inline
@@ -210,7 +215,7 @@ def soil_track_force(p, unit, vx, vy, w, vt, side, Mx, My, cover):
     B = p[P.B]
     fx, fy, mz = soil_track_shear(p, unit, vx, vy, w, vt, side, Mx, My)
     cc = C.compaction_affine_from(rc0, rcp, B, p[P.EPS], vx, w, side)
-    fxc = cc[0] + Mx * cc[3]
+    fxc = cc[G.AF_FX] + Mx * cc[G.AF_FX_MX]
     _, fyw, mzw = T.apply_affine(wall_affine(p, unit, m, normal_gravity(p), L, nw, B, p[P.EPS], vx, vy, w, side),
                                  Mx, My)
     return fx + fxc, fy + fyw, mz - 0.5 * B * side * fxc + mzw
@@ -251,7 +256,7 @@ def soil_track(p, unit, vx, vy, w, vt, side, Mx, My, cover):
     a = T.track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tp, K, vt, vx, vy, w, side, s, ws)
     fx, fy, mz = T.apply_affine(a, Mx, My)
     cc = C.compaction_affine_from(rt0, rtp, B, eps, vx, w, side)
-    fxc = cc[0] + Mx * cc[3]
+    fxc = cc[G.AF_FX] + Mx * cc[G.AF_FX_MX]
     load = T.track_load(m, g, B, Mx, side)
     rc = rc0 + rcp * (load - 0.5 * m * g)
     if cover == 0.0:

@@ -20,6 +20,7 @@ import numpy as np
 from .. import _validate as v
 from ..core import controls as C
 from ..core import events as ce
+from ..core import ground as G
 from ..core.dynamics import contact_series, contact_series_soil
 from ..core import outputs as co
 from ..core import params as P
@@ -547,7 +548,7 @@ class Model:
             dda = O[:, co.OUTPUT_NAMES.index("alpha_acc")].copy()
             if self.params[P.TERRAIN_KIND] == P.TERRAIN_SOIL:
                 io = co.N_OUTPUT + self.extra_outputs.index("belt_speed_1L")
-                contact_series_soil(p, XE, Z, dda, np.ascontiguousarray(O[:, io:io + 4]), forces, loads)
+                contact_series_soil(p, XE, Z, dda, np.ascontiguousarray(O[:, io:io + S.N_TRACKS]), forces, loads)
             else:
                 contact_series(p, XE, Z, dda, forces, loads)
             out["forces"], out["loads"] = forces, loads
@@ -555,20 +556,22 @@ class Model:
 
     # ------------------------------------------------------------------ user terrain models
     def user_basis(self, xe: np.ndarray, t: float = 0.0) -> np.ndarray:
-        """Ground-force basis (18 numbers) of a user terrain's Python ``unit_forces`` at effective state ``xe``."""
+        """Ground-force basis (``BASIS_FIRM`` numbers) of a user terrain's Python ``unit_forces`` at state ``xe``."""
         veh, ter = self.vehicle, self.terrain
         v1 = (xe[S.V1X], xe[S.V1Y], xe[S.W1])
         v2 = rear_velocity(xe[S.V1X], xe[S.V1Y], xe[S.W1], xe[S.ALPHA], xe[S.DALPHA], veh.L1H, veh.L2H)
-        basis = np.empty(18)
+        basis = np.empty(G.BASIS_FIRM)
         for unit, (vx, vy, w) in enumerate((v1, v2)):
             ct = unit_contact(veh, unit, float(normal_gravity(self.params)))
             a = np.array(ter.unit_forces(ct, vx, vy, w, 0.0, 0.0), dtype=float)
             b = np.array(ter.unit_forces(ct, vx, vy, w, 1.0, 0.0), dtype=float)
             d = np.array(ter.unit_forces(ct, vx, vy, w, 0.0, 1.0), dtype=float)
-            o = 9 * unit
-            basis[o : o + 3], basis[o + 3 : o + 6], basis[o + 6 : o + 9] = a, b - a, d - a
+            o = G.BASIS_REAR if unit else G.BASIS_FRONT
+            basis[o + G.AF_FX : o + G.AF_FX_MX] = a  # (Fx, Fy, Mz) at Mx = My = 0
+            basis[o + G.AF_FX_MX : o + G.AF_FX_MY] = b - a  # d/dMx
+            basis[o + G.AF_FX_MY : o + G.N_AFFINE] = d - a  # d/dMy
         if not np.all(np.isfinite(basis)):
-            unit_name = "front" if not np.all(np.isfinite(basis[:9])) else "rear"
+            unit_name = "front" if not np.all(np.isfinite(basis[G.BASIS_FRONT:G.BASIS_REAR])) else "rear"
             raise SimulationError(f"terrain {type(ter).__name__} returned a non-finite ground force on the "
                                   f"{unit_name} unit at t = {t:.6g} s (state {named_state(xe)})")
         return basis

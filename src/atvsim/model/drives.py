@@ -318,7 +318,7 @@ class SpeedHold(DriveMode, key="speed-hold"):
     def initial_states(self, x: Any, c: Any, vehicle: Any) -> None:
         """Torque actuator: start the belts at the track lines' speeds (zero slip)."""
         if self.actuator == "torque":
-            x[S.N_STATE:S.N_STATE + 4] = _no_slip_belts(x, vehicle)
+            x[S.N_STATE:S.N_STATE + S.N_TRACKS] = _no_slip_belts(x, vehicle)
 
     def pack(self, pk: ControlPacker, ctx: PackContext) -> None:
         """Write this drive into the control array."""
@@ -522,7 +522,7 @@ class SprocketTorqueDrive(_TrackProfiles, key="torque"):
 
     def initial_states(self, x: Any, c: Any, vehicle: Any) -> None:
         """Start the belts at the track lines' speeds (zero slip)."""
-        x[S.N_STATE:S.N_STATE + 4] = _no_slip_belts(x, vehicle)
+        x[S.N_STATE:S.N_STATE + S.N_TRACKS] = _no_slip_belts(x, vehicle)
 
     def pack(self, pk: ControlPacker, ctx: PackContext) -> None:
         """Write this drive into the control array."""

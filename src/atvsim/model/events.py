@@ -63,11 +63,11 @@ class Event:
     def pack(self, pk: ControlPacker) -> None:
         """Write this event into the control array."""
         base = C.EVENT_BASE[self.core_id]
-        pk.set(base, 1.0)
-        pk.set(base + 1, 1.0 if self.terminal else 0.0)
-        pk.set(base + 2, self.direction)
+        pk.set(base + C.EVENT_ON, 1.0)
+        pk.set(base + C.EVENT_TERMINAL, 1.0 if self.terminal else 0.0)
+        pk.set(base + C.EVENT_DIRECTION, self.direction)
         for k, val in enumerate(self.parameters()):
-            pk.set(base + 3 + k, val)
+            pk.set(base + C.EVENT_PARAMETERS + k, val)
 
     def describe(self, t: float) -> str:
         """What happened at time ``t``, in words."""

@@ -324,7 +324,7 @@ class HydraulicSteer(SteerMode, key="hydraulic"):
 
         k = int(c[AS.HY_STATE])
         if k >= 0:
-            x[k] = x[k + 1] = 0.0
+            x[k + AS.HS_P1] = x[k + AS.HS_P2] = 0.0
 
     def pack(self, pk: ControlPacker, ctx: PackContext) -> None:
         """Write this steering into the control array."""

@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import _validate as v
+from ..core import events as ce
 from ..core import integrate as ci
 from ..core import state as S
 from ..errors import ConfigError
@@ -150,7 +151,7 @@ def simulate_batch(
     Xm = np.vstack(x_rows)
     Y = np.full((n, t_out.size, model.n_state), np.nan)
     XF = np.zeros((n, model.n_state))
-    EV = np.zeros((n, opts.max_events, 3))
+    EV = np.zeros((n, opts.max_events, ce.N_RECORD))
     INFO = np.zeros((n, ci.INFO_SIZE))
     if threads is not None:
         threads = v.integer("threads", threads, ge=1, le=os.cpu_count() or 1)
@@ -251,7 +252,7 @@ def _summary(cols: dict[str, np.ndarray], n: int, XF: np.ndarray, EV: np.ndarray
         R1 = np.where(w1 != 0, speed / np.abs(w1), np.inf)
         D1 = np.where(w1 != 0, -v1y / np.where(w1 != 0, w1, 1.0), 0.0)
     n_ev = INFO[:, ci.INFO_N_EVENTS].astype(int)
-    first_time = np.where(n_ev > 0, EV[:, 0, 1], np.nan)
+    first_time = np.where(n_ev > 0, EV[:, 0, ce.REC_TIME], np.nan)
     messages = []
     names = []
     for r in range(n):

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from ..core import events as ce
 from ..core import integrate as ci
 from ..core import outputs as co
 from ..core import params as P
@@ -153,7 +154,7 @@ def run(p: np.ndarray, c: np.ndarray, x0: np.ndarray, t_end: float, t_out: np.nd
     x0 = np.asarray(x0, dtype=float)
     y = np.zeros((t_out.size, x0.shape[0]))
     xf = np.zeros(x0.shape[0])
-    ev = np.zeros((max_events, 3))
+    ev = np.zeros((max_events, ce.N_RECORD))
     info = np.zeros(ci.INFO_SIZE)
     ci.integrate(p, c, np.asarray(x0, dtype=float), 0.0, float(t_end), t_out, breaks, METHODS[method].code,
                  rtol, atol, h, max_step if math.isfinite(max_step) else 1e300, int(max_steps), bool(fixed_step),
@@ -181,7 +182,8 @@ def event_records(model: Model, ev_rows: np.ndarray) -> list[EventRecord]:
     """Event records from the integrator's ``(id, time, terminal)`` rows."""
     by_id = {ev.core_id: ev for ev in model.events}
     out = []
-    for k, te, _ in ev_rows:
+    for row in ev_rows:
+        k, te = row[ce.REC_EVENT], row[ce.REC_TIME]
         ev = by_id.get(int(k))
         if ev is None:  # pragma: no cover - the core reports only packed events
             ev = event_by_id(int(k))()

@@ -19,6 +19,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import ConfigError
+from ..core.layout import TRACK_TAGS
+from ..core.slots import units as layout_units
 from ..io import atomic_write, parquet_bytes, write_bytes_atomic
 
 if TYPE_CHECKING:
@@ -35,53 +37,19 @@ def _unit(labels: Sequence[str], unit: str, tag: str, what: str) -> None:
         UNITS[lab] = (unit, tag, what)
 
 
-_unit(("x1", "y1"), "m", "m", "front CG position, world frame")
-_unit(("x2", "y2"), "m", "m", "rear CG position, world frame")
-_unit(("theta1", "theta2"), "rad", "rad", "heading")
-_unit(("alpha",), "rad", "rad", "articulation angle theta1 - theta2")
-_unit(("v1x", "v1y"), "m/s", "m_s", "front CG velocity, front body frame")
-_unit(("v2x", "v2y"), "m/s", "m_s", "rear CG velocity, rear body frame")
+def unit_tag(unit: str) -> str:
+    """The column suffix of a unit: ``m/s`` -> ``m_s``, ``N m`` -> ``Nm``, ``m/s^2`` -> ``m_s2``; none for ``1``."""
+    return "" if unit in ("1", "") else unit.replace(" ", "").replace("/", "_").replace("^", "")
+
+
+for _lab, (_u, _what) in layout_units().items():  # states, plant inputs and outputs (atvsim.core.layout)
+    _unit((_lab,), _u, unit_tag(_u), _what)
 _unit(("v1", "v2"), "m/s", "m_s", "CG speed")
-_unit(("w1", "w2", "yaw_rate1", "yaw_rate2"), "rad/s", "rad_s", "yaw rate")
-_unit(("alpha_rate",), "rad/s", "rad_s", "articulation rate")
-_unit(("speed_error_integral",), "m", "m", "integral of the speed-hold error")
-_unit(("dv1x", "dv1y"), "m/s^2", "m_s2", "front CG acceleration dv/dt, body frame")
-_unit(("dw1", "dw2"), "rad/s^2", "rad_s2", "yaw acceleration")
-_unit(("alpha_acc",), "rad/s^2", "rad_s2", "articulation acceleration")
-_unit(("joint_Fx", "joint_Fy"), "N", "N", "force of the rear unit on the front unit at the joint, front frame")
-_unit(("Mx1", "My1", "Mx2", "My2"), "N m", "Nm", "roll / pitch moment of the forces at height")
-_unit(("beta1", "beta2"), "rad", "rad", "side-slip angle")
-_unit(("R1", "R2"), "m", "m", "turning radius, eq. (11)")
-_unit(("D1", "D2"), "m", "m", "ICR longitudinal offset, eq. (9)")
-_unit(("phi1L", "phi1R", "phi2L", "phi2R"), "rad", "rad", "track slip angle")
-_unit(("load_margin",), "1", "", "smallest normal load / mean load (< 0: lift-off)")
-_unit(("F1L", "F1R", "F2L", "F2R"), "N", "N", "track driving force")
-_unit(("M",), "N m", "Nm", "steer moment (+ on the front unit)")
+_unit(("yaw_rate1", "yaw_rate2"), "rad/s", "rad_s", "yaw rate")
 # hydraulic steering and path following (atvsim.core.artsteer)
-_unit(("p1_rel", "p2_rel"), "1", "", "line pressure / relief pressure (state)")
 _unit(("path_s_hat",), "m", "m", "arc-length state of the path follower")
-_unit(("valve_opening",), "1", "", "valve opening in [-1, 1] (> 0 feeds line 1, turning left)")
-_unit(("p1", "p2"), "Pa", "Pa", "steering line pressure")
-_unit(("F_cyl_left", "F_cyl_right"), "N", "N", "steering cylinder force (> 0 pushing)")
-_unit(("q1", "q2"), "m^3/s", "m3_s", "net oil inflow of a steering line")
-_unit(("hydraulic_power",), "W", "W", "hydraulic power into the steering lines")
-_unit(("cross_track",), "m", "m", "cross-track error (+ left of the path)")
-_unit(("heading_error", "alpha_ref"), "rad", "rad", "path follower: heading error, commanded articulation")
-_unit(("path_s",), "m", "m", "arc length of the projection on the path")
-_unit(("speed_cap",), "m/s", "m_s", "speed cap of the path ahead")
-for _t in ("1L", "1R", "2L", "2R"):  # drives on soil (atvsim.core.controls.SOIL_OUTPUT_NAMES)
-    _unit((f"slip_{_t}",), "1", "", "track slip (vt - v) / max(|vt|, |v|); 1 - v / vt when driving")
-    _unit((f"belt_speed_{_t}", f"vt_{_t}"), "m/s", "m_s", "belt speed relative to the body")
-    _unit((f"thrust_{_t}",), "N", "N", "shear thrust of the soil on the track")
-    _unit((f"compaction_{_t}",), "N", "N", "Bekker compaction resistance of the track")
-    _unit((f"sinkage_{_t}",), "m", "m", "Bekker sinkage of the track")
-    _unit((f"sprocket_torque_{_t}",), "N m", "Nm", "sprocket torque")
-    _unit((f"sprocket_power_{_t}",), "W", "W", "sprocket power")
-_unit(("drawbar_pull",), "N", "N", "net longitudinal ground force of the four tracks (shear - compaction)")
-_unit(("tractive_efficiency",), "1", "", "power of the ground forces on the hulls / sprocket power (0 where either is not positive)")
-_unit(("sprocket_power",), "W", "W", "total sprocket power")
-_unit(("sliding_power",), "W", "W", "power dissipated by the belts' sliding over the soil")
-_unit(("compaction_power",), "W", "W", "power spent on compaction")
+for _t in TRACK_TAGS:  # the belt states of a torque drive (atvsim.model.drives.BELT_STATES)
+    _unit((f"vt_{_t}",), "m/s", "m_s", "belt speed relative to the body")
 for _k in (1, 2):
     for _s in ("L", "R"):
         _unit((f"res{_k}{_s}_Fx", f"res{_k}{_s}_Fy"), "N", "N", "ground force on the track, body frame")

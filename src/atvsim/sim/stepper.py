@@ -99,9 +99,10 @@ def _check_input(spec: InputSpec, value: Any) -> float:
 def _value_slot(c: np.ndarray, spec: InputSpec) -> int:
     """Index in ``c`` of the value of the constant profile of ``spec``."""
     o = int(c[spec.slot])
-    if int(c[o]) != C.PROFILE_PWL or int(c[o + 1]) != 1:  # pragma: no cover - constant_inputs packs constants
+    n = int(c[o + C.PWL_N])
+    if int(c[o + C.PROFILE_KIND]) != C.PROFILE_PWL or n != 1:  # pragma: no cover - constant_inputs packs constants
         raise ConfigError(f"input {spec.name}: its profile is not a constant")
-    return o + 3  # kind, n = 1, the one knot's time, its value
+    return o + C.PWL_KNOTS + n  # kind, n = 1, the one knot's time, its value
 
 
 class Stepper:
@@ -292,10 +293,10 @@ class Stepper:
         keep = []
         g_right = None
         for r in rows:
-            if r[1] == t0:
+            if r[ce.REC_TIME] == t0:
                 if g_right is None:
                     g_right = self._event_values()
-                k = int(r[0])
+                k = int(r[ce.REC_EVENT])
                 assert self._g_left is not None
                 if not ce.crossed(self._g_left[k], g_right[k], ce.event_direction(self._c, k)):
                     continue
