@@ -86,7 +86,7 @@ def _annulus_share(O, front, rear, n=(1500, 300)) -> float:
 
 
 @pytest.mark.slow
-def test_steady_turn_share_against_the_swept_annulus_and_the_closed_form_cover():
+def test_steady_turn_share_against_the_swept_annulus_and_the_forces_cover():
     alpha = 0.6
     model = Model(VEH, SoilGround(soil="dry-sand"), TrackSpeedDrive.equal(1.05), PrescribedSteer(alpha=alpha))
     res = simulate(model, 5.0, dt=0.05)  # from rest: settled in the turn after about 2 s
@@ -111,12 +111,29 @@ def test_steady_turn_share_against_the_swept_annulus_and_the_closed_form_cover()
         share = rec[f"share_2{name}"].values[-1]
         assert share == pytest.approx(_annulus_share(O, front, rear), abs=2e-3)
         cover = rec[f"cover_2{name}"].values[-1]
-        assert cover == pytest.approx(closed, abs=0.01)  # the forces' cover: the steady geometry
         # the front rut is wider than the track (swept at a side-slip angle and along a curve), so more of
-        # the rear track lies in it than the parallel strips of the closed form give
+        # the rear track lies in it than parallel strips of the track width offset by R1 - R2 give; the
+        # forces' cover takes the swept band (atvsim.core.compaction.swept_band) and agrees with the record
         assert share > closed + COVER_TOLERANCE
-    assert "rear cover" in rec.attrs["notes"]
-    assert f"{rec.attrs['max_cover_difference']:.3g}" in rec.attrs["notes"]
+        assert cover == pytest.approx(share, abs=0.01)
+    # from rest no front rut lies behind the front tracks: the rear tracks meet fresh soil until they have
+    # run the gap from the front tracks' rear ends to their own rear ends, (L1H + L2H) + (L2 - L1) / 2, while
+    # the forces' cover (from the current motion) already puts them in the ruts; the check reports that
+    # start, and nothing after it
+    gap = p[P.L1H] + p[P.L2H] + 0.5 * (p[P.L2] - p[P.L1])
+    th2s = res["theta1"] - alpha  # the rear unit's path, which runs inside the front's and slower
+    x2s = res["x1"] - VEH.front.joint_distance * np.cos(res["theta1"]) - VEH.rear.joint_distance * np.cos(th2s)
+    y2s = res["y1"] - VEH.front.joint_distance * np.sin(res["theta1"]) - VEH.rear.joint_distance * np.sin(th2s)
+    run = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x2s), np.diff(y2s)))))
+    reached = float(res.time[np.argmax(run >= gap)])
+    assert rec.attrs["notes"].startswith("rear cover:")
+    # within two rows (0.1 s) of that: the corners of the rear footprint, yawed in the turn, and the record's
+    # one-cell ramp at a rut's edge
+    assert 0.5 * reached < rec.attrs["cover_difference_duration_s"] <= reached + 0.1
+    late = res.time > reached + 0.1
+    for name in ("L", "R"):
+        d = np.abs(rec[f"share_2{name}"].values - rec[f"cover_2{name}"].values)
+        assert np.all(d[late] <= COVER_TOLERANCE)
 
 
 def test_rut_map_figure_reads_cleanly(straight):

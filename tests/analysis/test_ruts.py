@@ -195,32 +195,117 @@ def _params(b1=0.10, b2=0.10):
     return veh, p
 
 
-@pytest.mark.parametrize("alpha", [0.05, 0.2, 0.5])
+def _footprint(centre, forward, length, width, n):
+    """Midpoint samples (x, y) of a rectangle (centre, forward unit vector, length, width; n = (along, across))."""
+    f = np.asarray(forward, float)
+    lat = np.array([-f[1], f[0]])
+    u = ((np.arange(n[0]) + 0.5) / n[0] - 0.5) * length
+    v = ((np.arange(n[1]) + 0.5) / n[1] - 0.5) * width
+    U, V = np.meshgrid(u, v)
+    return centre[0] + U * f[0] + V * lat[0], centre[1] + U * f[1] + V * lat[1]
+
+
+def _swept_radii(centre, length, width, icr):
+    """Nearest and farthest distance (m) of the front footprint (axis-aligned) from the turn centre, exactly."""
+    dx, dy = icr[0] - centre[0], icr[1] - centre[1]
+    near = math.hypot(dx - np.clip(dx, -length / 2, length / 2), dy - np.clip(dy, -width / 2, width / 2))
+    far = max(math.hypot(dx - a * length / 2, dy - b * width / 2) for a in (-1, 1) for b in (-1, 1))
+    return near, far
+
+
+def _area_share(p, veh, side, v1x, v1y, w, alpha, n=(4000, 200)):
+    """Share of the rear track's area inside the annulus the front track's footprint sweeps about the turn
+    centre (the front unit turning at (v1x, v1y, w)), by point samples: independent of the core's formula."""
+    icr = (-v1y / w, v1x / w)
+    hb = 0.5 * side * veh.B
+    near, far = _swept_radii((0.0, hb), p[P.L1], p[P.TRACK_WIDTH1], icr)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    rear = np.array([-veh.L1H - veh.L2H * ca, veh.L2H * sa]) + hb * np.array([sa, ca])
+    X, Y = _footprint(rear, (ca, -sa), p[P.L2], p[P.TRACK_WIDTH2], n)
+    r = np.hypot(X - icr[0], Y - icr[1])
+    return float(np.mean((r >= near) & (r <= far)))
+
+
+#: Largest difference of the core's cover from the exact area share (docs "Terramechanics", soil memory and
+#: ruts): the cover takes each cross-section of the rear track as a strip across its offset from the front
+#: path, so it leaves out the cross-section's tilt to the radius (measured up to 2.4e-3 at alpha = 0.8 rad).
+AREA_TOLERANCE = 3e-3
+
+
+@pytest.mark.parametrize("alpha", [0.05, 0.2, 0.5, 0.8])
 @pytest.mark.parametrize("widths", [(0.10, 0.10), (0.12, 0.08)])
-def test_no_slip_turn_overlap_closed_form(alpha, widths):
+def test_no_slip_turn_cover_is_the_share_in_the_swept_annulus(alpha, widths):
     veh, p = _params(*widths)
-    R1, R2 = steady_radii(alpha, veh.L1H, veh.L2H)
+    R1, _ = steady_radii(alpha, veh.L1H, veh.L2H)
     w = 0.4
     for side in (1.0, -1.0):
         got = td.track_cover(p, 1, side, w * R1, 0.0, w, alpha)
-        # the front track line sweeps radii R1 - side B/2 -+ b1/2, the rear one R2 - side B/2 -+ b2/2
-        lo = max(R1 - 0.5 * widths[0], R2 - 0.5 * widths[1])
-        hi = min(R1 + 0.5 * widths[0], R2 + 0.5 * widths[1])
-        assert got == pytest.approx(max(hi - lo, 0.0) / widths[1], abs=1e-12)
+        assert got == pytest.approx(_area_share(p, veh, side, w * R1, 0.0, w, alpha), abs=AREA_TOLERANCE)
         assert td.track_cover(p, 0, side, w * R1, 0.0, w, alpha) == 0.0
+    # the front rut is wider than the track: the cover exceeds the parallel-strip closed form from R1, R2
+    # and the track widths wherever the strips overlap only in part
+    R1, R2 = steady_radii(alpha, veh.L1H, veh.L2H)
+    e = R1 - R2
+    strips = max(min(widths[0] / 2, e + widths[1] / 2) - max(-widths[0] / 2, e - widths[1] / 2), 0.0) / widths[1]
+    if 0.0 < strips < 1.0:
+        assert td.track_cover(p, 1, 1.0, w * R1, 0.0, w, alpha) > strips
 
 
-def test_turn_overlap_with_side_slip_from_the_turn_centre():
+def test_turn_cover_with_side_slip_from_the_turn_centre():
     veh, p = _params(0.11, 0.09)
     v1x, v1y, w, alpha = 1.1, -0.15, 0.35, 0.3
-    cx, cy = -v1y / w, v1x / w  # the turn centre in front axes
-    ca, sa = math.cos(alpha), math.sin(alpha)
     for side in (1.0, -1.0):
-        q = np.array([0.0, 0.5 * side * veh.B])
-        rear = np.array([-veh.L1H - veh.L2H * ca, veh.L2H * sa]) + 0.5 * side * veh.B * np.array([sa, ca])
-        e = math.hypot(q[0] - cx, q[1] - cy) - math.hypot(rear[0] - cx, rear[1] - cy)
-        lo, hi = max(-0.055, e - 0.045), min(0.055, e + 0.045)
-        assert td.track_cover(p, 1, side, v1x, v1y, w, alpha) == pytest.approx(max(hi - lo, 0) / 0.09, abs=1e-12)
+        got = td.track_cover(p, 1, side, v1x, v1y, w, alpha)
+        assert got == pytest.approx(_area_share(p, veh, side, v1x, v1y, w, alpha), abs=AREA_TOLERANCE)
+
+
+@pytest.mark.parametrize("motion", [(1.0, 0.0, 0.4), (1.1, -0.15, 0.35), (0.8, 0.2, -0.6), (1.0, 0.05, 0.0)])
+def test_swept_band_is_the_footprints_radial_extent(motion):
+    vx, vy, w = motion
+    L, b, B = 0.6, 0.1, 0.45
+    for side in (1.0, -1.0):
+        lo, hi = cc.swept_band(vx, vy, w, L, b, side, B)
+        hb = 0.5 * side * B
+        if w == 0.0:  # straight: the band across the path, from the corners' distances to the path line
+            t = np.array([vx, vy]) / math.hypot(vx, vy)
+            X, Y = np.array([-L / 2, L / 2, -L / 2, L / 2]), np.array([hb - b / 2] * 2 + [hb + b / 2] * 2)
+            off = -X * t[1] + (Y - hb) * t[0]
+            assert (lo, hi) == pytest.approx((off.min(), off.max()), abs=1e-12)
+            continue
+        icr = (-vy / w, vx / w)
+        rq = math.hypot(icr[0], icr[1] - hb)
+        near, far = _swept_radii((0.0, hb), L, b, icr)
+        band = sorted((math.copysign(1.0, w) * (rq - near), math.copysign(1.0, w) * (rq - far)))
+        assert (lo, hi) == pytest.approx(tuple(band), abs=1e-12)
+
+
+def test_segment_cover_is_the_mean_overlap():
+    lo, hi, b = -0.06, 0.05, 0.09
+    for ea, eb in ((-0.1, 0.12), (0.02, 0.021), (0.03, 0.03), (0.2, -0.2), (0.0, 1e-10)):
+        s = (np.arange(200001) + 0.5) / 200001
+        e = ea + s * (eb - ea)
+        mean = np.mean(np.clip(np.minimum(hi, e + b / 2) - np.maximum(lo, e - b / 2), 0.0, None)) / b
+        assert cc.segment_cover(ea, eb, lo, hi, b) == pytest.approx(mean, abs=1e-9)
+
+
+def test_cover_converged_in_its_segments():
+    """Halving the segments' length (RUT_SEGMENTS to twice) moves the cover by less than 0.1 %."""
+    veh, p = _params(0.10, 0.10)
+    R1, _ = steady_radii(0.8, veh.L1H, veh.L2H)
+    n = cc.RUT_SEGMENTS
+    here = td.track_cover(p, 1, 1.0, 0.4 * R1, 0.0, 0.4, 0.8)
+    lo, hi = cc.swept_band(0.4 * R1, 0.0, 0.4, p[P.L1], p[P.TRACK_WIDTH1], 1.0, veh.B)
+    ca, sa = math.cos(0.8), math.sin(0.8)
+
+    def cover(segments):
+        total, ea = 0.0, None
+        xs = (np.arange(segments + 1) / segments - 0.5) * p[P.L2]
+        es = [cc.rut_offset(0.4 * R1, 0.0, 0.4, -veh.L1H - veh.L2H * ca + x * ca, veh.L2H * sa - x * sa, sa, ca,
+                            1.0, veh.B) for x in xs]
+        return sum(cc.segment_cover(es[k], es[k + 1], lo, hi, p[P.TRACK_WIDTH2]) for k in range(segments)) / segments
+
+    assert cover(n) == pytest.approx(here, abs=1e-12)
+    assert abs(cover(2 * n) - cover(n)) < 1e-3 * cover(n)
 
 
 def test_straight_running_full_cover_and_offset_limit():

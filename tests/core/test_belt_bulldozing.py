@@ -148,9 +148,10 @@ def test_terzaghi_factors_against_the_table(phi, nc, nq, ng):
 
 @pytest.mark.parametrize("name", ("dry-sand", "snow-us", "sandy-loam"))
 def test_drawbar_bulldozing_is_bekkers_formula(name):
+    """On fresh soil every track pushes soil to its full sinkage."""
     soil = load_soil(name)
-    df = drawbar_curve(VEH, soil, SLIPS, bulldozing=True)
-    off = drawbar_curve(VEH, soil, SLIPS)
+    df = drawbar_curve(VEH, soil, SLIPS, bulldozing=True, ruts="fresh")
+    off = drawbar_curve(VEH, soil, SLIPS, ruts="fresh")
     b, L, W = VEH.b1, VEH.L1, 0.5 * VEH.m1 * G
     z = bekker_sinkage(soil, W, b, L)
     rb = bekker_bulldozing(b, z, soil.c, soil.phi, soil.unit_weight)
@@ -162,6 +163,39 @@ def test_drawbar_bulldozing_is_bekkers_formula(name):
     assert tuple(df.columns) == COLUMNS and COLUMNS[:7] == ("slip", "thrust_N", "compaction_resistance_N",
                                                             "drawbar_pull_N", "sinkage_front_m", "sinkage_rear_m",
                                                             "tractive_efficiency")
+
+
+@pytest.mark.parametrize("rear_mass", (1.0, 1.6))
+def test_drawbar_bulldozing_in_the_front_ruts(rear_mass):
+    """Straight running, rear tracks in the front ruts (rigid reloading line): a rear track pushes only the
+    layer between the front rut's depth z_f and its own sinkage z_r, R_b(max(0, z_r - z_f))."""
+    soil = load_soil("dry-sand")
+    veh = VEH.replace(m2=rear_mass * VEH.m1)
+    df = drawbar_curve(veh, soil, SLIPS, bulldozing=True)
+    b, L = VEH.b1, VEH.L1
+    zf = bekker_sinkage(soil, 0.5 * veh.m1 * G, b, L)
+    zr = bekker_sinkage(soil, 0.5 * veh.m2 * G, b, L)
+    front = bekker_bulldozing(b, zf, soil.c, soil.phi, soil.unit_weight)
+    rear = bekker_bulldozing(b, zr - zf, soil.c, soil.phi, soil.unit_weight) if zr > zf else 0.0
+    np.testing.assert_allclose(df.bulldozing_resistance_N, 2.0 * (front + rear), rtol=1e-9)
+    if rear_mass == 1.0:
+        assert rear == 0.0
+    fresh = drawbar_curve(veh, soil, SLIPS, bulldozing=True, ruts="fresh")
+    assert (fresh.bulldozing_resistance_N > df.bulldozing_resistance_N).all()
+
+
+def test_bulldozing_in_a_rut_linearisation():
+    """R_b and dR_b/dW in a rut of depth zm against R_b(z(W) - zm) and its central difference."""
+    soil = load_soil("snow-sweden")
+    si = soil.si()
+    b, L, W = 0.3, 1.2, 4000.0
+    zm = 0.6 * bekker_sinkage(soil, W, b, L)
+    rb, slope = cb.bulldozing_linearised(W, L, b, si.k_c, si.k_phi, si.n, si.c, si.tan_phi, si.unit_weight, zm)
+    f = lambda w: bekker_bulldozing(b, bekker_sinkage(soil, w, b, L) - zm, soil.c, soil.phi, soil.unit_weight)  # noqa: E731
+    assert rb == pytest.approx(f(W), rel=1e-12)
+    assert slope == pytest.approx((f(W * (1 + 1e-5)) - f(W * (1 - 1e-5))) / (2e-5 * W), rel=1e-7)
+    assert cb.bulldozing_linearised(W, L, b, si.k_c, si.k_phi, si.n, si.c, si.tan_phi, si.unit_weight,
+                                    2.0 * zm) == (0.0, 0.0)
 
 
 def test_bulldozing_linearisation_slope():
@@ -178,8 +212,8 @@ def test_bulldozing_linearisation_slope():
 def test_bulldozing_in_the_dynamics_resists_like_compaction():
     """Straight running: the drawbar-pull output is thrust - compaction - Bekker's bulldozing, all four tracks."""
     soil = load_soil("dry-sand")
-    on = SoilProblem(VEH, SoilGround(soil=soil, bulldozing=True))
-    off = SoilProblem(VEH, SoilGround(soil=soil))
+    on = SoilProblem(VEH, SoilGround(soil=soil, bulldozing=True, ruts="fresh"))
+    off = SoilProblem(VEH, SoilGround(soil=soil, ruts="fresh"))
     x, vt = turn_state(0.0, 0.9, 0.0, 0.0), [1.0] * 4
     a, c = on.outputs(x, vt), off.outputs(x, vt)
     b, L, W = VEH.b1, VEH.L1, 0.5 * VEH.m1 * G
@@ -188,6 +222,10 @@ def test_bulldozing_in_the_dynamics_resists_like_compaction():
     for t in ("1L", "1R", "2L", "2R"):
         assert a[f"thrust_{t}"] == c[f"thrust_{t}"] and a[f"compaction_{t}"] == c[f"compaction_{t}"]
     assert a["compaction_power"] - c["compaction_power"] == pytest.approx(4.0 * rb * 0.9, rel=1e-7)
+    # in the front ruts (equal units, rigid reloading): the rear tracks push nothing ahead
+    follow_on = SoilProblem(VEH, SoilGround(soil=soil, bulldozing=True)).outputs(x, vt)
+    follow_off = SoilProblem(VEH, SoilGround(soil=soil)).outputs(x, vt)
+    assert follow_off["drawbar_pull"] - follow_on["drawbar_pull"] == pytest.approx(2.0 * rb, rel=1e-7)
 
 
 # ------------------------------------------------------------------------------------------ warnings

@@ -36,7 +36,10 @@ HEAD_CONSTANTS = {
         "COMPACTION_RUT_R0_1": 46, "COMPACTION_RUT_SLOPE1": 47, "COMPACTION_RUT_R0_2": 48,
         "COMPACTION_RUT_SLOPE2": 49, "SHEAR_C1": 50, "SHEAR_TANPHI1": 51, "BULLDOZING_R0_1": 52,
         "BULLDOZING_SLOPE1": 53, "SHEAR_C2": 54, "SHEAR_TANPHI2": 55, "BULLDOZING_R0_2": 56,
-        "BULLDOZING_SLOPE2": 57, "WALL1": 58, "WALL2": 59, "MODEL_SIZE": 60,
+        "BULLDOZING_SLOPE2": 57, "WALL1": 58, "WALL2": 59,
+        # added after the declaration (2026-12-22): bulldozing in a rut
+        "BULLDOZING_RUT_R0_1": 60, "BULLDOZING_RUT_SLOPE1": 61, "BULLDOZING_RUT_R0_2": 62, "BULLDOZING_RUT_SLOPE2": 63,
+        "MODEL_SIZE": 64,
     },
     "state": {
         "X1": 0, "Y1": 1, "THETA1": 2, "ALPHA": 3, "V1X": 4, "V1Y": 5, "W1": 6, "DALPHA": 7,
@@ -283,9 +286,8 @@ NOT_PACKED = {
 }
 #: A line may carry this comment where an integer offset is not a slot (the next knot of a profile).
 WAIVER = "# not a slot:"
-#: Skipped for now: analysis/steady.py is being split by another helper; the lead removes this skip
-#: after merging that split (and the split modules then pass this scan).
-SKIP = ("analysis/steady",)
+#: Modules the scan skips (none: every module of src/ is scanned).
+SKIP: tuple[str, ...] = ()
 
 
 def _has_literal(node: ast.AST | None) -> bool:
@@ -341,7 +343,7 @@ def test_no_bare_index_into_a_packed_array():
     hits = []
     for path in sorted(SRC.rglob("*.py")):
         rel = path.relative_to(SRC).as_posix()
-        if not rel.startswith(SKIP):
+        if not SKIP or not rel.startswith(SKIP):
             hits += bare_indices(path, rel)
     assert hits == [], "bare indices into packed arrays (use the names of atvsim.core.layout):\n" + "\n".join(hits)
 

@@ -9,7 +9,8 @@ Per slip:
 - compaction resistance: the sum of the four Bekker resistances, N, and the front and
   rear units' parts (two tracks each);
 - bulldozing resistance: the sum of the four Bekker bulldozing resistances of the soil
-  pushed ahead of the tracks (`atvsim.core.belt`), N; 0 unless ``bulldozing=True``;
+  pushed ahead of the tracks (`atvsim.core.belt`), N; 0 unless ``bulldozing=True``; a track in
+  a rut pushes only the layer below the rut's depth;
 - drawbar pull DP = thrust - compaction resistance - bulldozing resistance, N;
 - sinkage of the front and of the rear unit's tracks (Bekker, mean pressure), m;
 - tractive efficiency ``DP v / P``, P the sprocket power ``sum(F_track vt)``:
@@ -42,6 +43,7 @@ import numpy as np
 import pandas as pd
 
 from .. import _validate as v
+from ..core import belt as cb
 from ..core import compaction as cc
 from ..core import params as P
 from ..core import terra as ct
@@ -149,6 +151,19 @@ def _memory_compaction(p: np.ndarray, unit: int, W: float, L: float, b: float) -
     return rc, z
 
 
+def _rut_bulldozing(p: np.ndarray, unit: int, block: tuple[float, ...], W: float, L: float, b: float,
+                    si: SoilSI) -> tuple[float, ...]:
+    """``block`` (`belt_block`) with the bulldozing of one of ``unit``'s tracks running straight with soil
+    memory: the part in a rut pushes only the layer below the rut's depth (`atvsim.core.terradyn.unit_resistance`)."""
+    cover = td.track_cover(p, unit, 1.0, 1.0, 0.0, 0.0, 0.0)
+    if cover == 0.0:
+        return block
+    _, zm = td.rut_memory(p, unit)
+    rut, _ = cb.bulldozing_linearised(W, L, b, si.k_c, si.k_phi, si.n, si.c, si.tan_phi, si.unit_weight, zm)
+    c, tp, rb, rbp, cw = block
+    return c, tp, rb + cover * (rut - rb), rbp, cw
+
+
 def drawbar_curve(
     vehicle: Vehicle | str,
     soil: Soil | str,
@@ -230,6 +245,9 @@ def drawbar_curve(
     ct.contact_rule(order, s, ws)
 
     pr = _rut_block(veh, widths, si, kind, g, code) if code else None
+    if pr is not None and bulldozing:
+        belts = [_rut_bulldozing(pr, k, blk, 0.5 * unit.mass * g, unit.contact_length, b, si)
+                 for k, ((unit, b), blk) in enumerate(zip(units, belts, strict=True))]
     comp = []  # (R_c, sinkage) of one track per unit: they do not depend on the slip
     for k, (unit, b) in enumerate(units):
         W, L = 0.5 * unit.mass * g, unit.contact_length

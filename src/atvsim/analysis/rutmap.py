@@ -520,9 +520,10 @@ def plot_rut_map(record: Any, ax: Any = None, *, cmap: str = "viridis") -> Any:
 
         _, ax = new_figure(figsize=(7.0, 4.5))
     depth = np.ma.masked_less_equal(1e3 * record["depth"].values, 0.0)
-    x, y = record["x"].values, record["y"].values
+    gx, gy = record["x"].values, record["y"].values  # the cell centres
     c = record.attrs["cell_m"]
-    img = ax.imshow(depth, origin="lower", extent=(x[0] - c / 2, x[-1] + c / 2, y[0] - c / 2, y[-1] + c / 2),
+    img = ax.imshow(depth, origin="lower", extent=(gx.min() - c / 2, gx.max() + c / 2, gy.min() - c / 2,
+                                                   gy.max() + c / 2),
                     cmap=cmap, interpolation="nearest", vmin=0.0)
     cax = ax.inset_axes((1.03, 0.0, 0.035, 1.0))  # beside the map's own box, whatever its aspect
     ax.figure.colorbar(img, cax=cax, label="rut depth / mm")

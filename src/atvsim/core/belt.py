@@ -142,15 +142,22 @@ def bulldozing_resistance(b, z, c, tanphi, gamma):
 
 
 @inline
-def bulldozing_linearised(W0, L, b, kc, kphi, n, c, tanphi, gamma):
+def bulldozing_linearised(W0, L, b, kc, kphi, n, c, tanphi, gamma, zm=0.0):
     """``R_b`` (N) at the Bekker sinkage of the static load ``W0`` (N) and ``dR_b/dW`` there (-).
 
     ``z0 = (W0 / (b L k))^(1/n)``, ``k = k_c / b + k_phi``; ``dz/dW = z0 / (n W0)``, so
     ``dR_b/dW = b (0.67 c K_pc + gamma z0 K_pgamma) z0 / (n W0)``. Returns (0, 0) for ``W0 <= 0``.
+
+    In a rut of depth ``zm`` (m; the sinkage the soil ahead already has) the track pushes only the
+    layer below it: ``R_b`` at the depth ``z0 - zm``, ``dR_b/dW = b (0.67 c K_pc + gamma (z0 - zm)
+    K_pgamma) z0 / (n W0)``; (0, 0) where ``z0 <= zm`` (the rut is as deep: nothing ahead to push).
     """
     if W0 <= 0.0:
         return 0.0, 0.0
     z0 = (W0 / (b * L * (kc / b + kphi))) ** (1.0 / n)
+    dz = z0 - zm
+    if dz <= 0.0:
+        return 0.0, 0.0
     kpc, kpg = bulldozing_coefficients(tanphi)
-    rb = b * (0.67 * c * z0 * kpc + 0.5 * gamma * z0 * z0 * kpg)
-    return rb, b * (0.67 * c * kpc + gamma * z0 * kpg) * z0 / (n * W0)
+    rb = b * (0.67 * c * dz * kpc + 0.5 * gamma * dz * dz * kpg)
+    return rb, b * (0.67 * c * kpc + gamma * dz * kpg) * z0 / (n * W0)

@@ -29,8 +29,9 @@ Loaded again to ``p``:
 ``k_u = inf`` is the rigid limit (no work below ``p_m``). Fresh soil is ``p_m = z_m = 0``.
 A track whose width is covered over the fraction ``cover`` by a rut (the rest fresh soil,
 the pressure uniform across the width) has ``R_c = b [cover w_rut + (1 - cover) w_fresh]``
-(`rut_compaction`); `rut_offset` and `strip_cover` give ``cover`` from the geometry of
-the motion.
+(`rut_compaction`); `rut_offset`, `swept_band` and `band_cover` give ``cover`` from the
+geometry of the motion: the band the leading track's footprint sweeps (wider than the track in
+a turn) against the following track's centre line, averaged over its length.
 """
 
 from __future__ import annotations
@@ -231,9 +232,84 @@ def rut_offset(vx, vy, w, dx, dy, hx, hy, side, B):
     return (2.0 * c - kap * (a * a + c * c)) / (1.0 + math.sqrt(kap * kap * a * a + (1.0 - kap * c) ** 2))
 
 
+#: Segments of a following track's length over which its covered fraction is averaged (`band_cover`).
+#: Converged: halving them (32) moves the cover of a steady turn by less than 0.1 % (docs "Terramechanics").
+RUT_SEGMENTS = 16
+#: Below this change of the offset along a segment (relative to the track width) a segment's mean is its midpoint value.
+_FLAT = 1e-7
+
+
 @inline
-def strip_cover(e, b_lead, b):
-    """Fraction of a strip of width ``b`` (m) offset by ``e`` (m) that lies on a strip of width ``b_lead``."""
-    lo = max(-0.5 * b_lead, e - 0.5 * b)
-    hi = min(0.5 * b_lead, e + 0.5 * b)
-    return max(hi - lo, 0.0) / b
+def swept_band(vx, vy, w, L, b, side, B):
+    """The band a track's footprint sweeps, as offsets (m) to the left of the path of its centre: (lo, hi).
+
+    The footprint (length ``L``, width ``b``, centre ``Q = (0, side B / 2)`` in the axes of a unit moving at
+    (vx, vy, w), m/s and rad/s) turns about the instantaneous centre; each of its points runs on a circle, and
+    the band between the nearest point's and the farthest corner's circles is the rut it leaves: wider than
+    ``b`` by the side slip and the curvature. Offsets by `rut_offset` (to the left of Q's path): the four
+    corners and the point nearest the centre. Straight running: ``(-b / 2, b / 2)``.
+    """
+    lo, hi = math.inf, -math.inf
+    for k in range(4):
+        e = rut_offset(vx, vy, w, (k % 2 - 0.5) * L, (k // 2 - 0.5) * b, 0.0, 1.0, side, B)
+        lo, hi = min(lo, e), max(hi, e)
+    if w != 0.0:
+        cx = min(max(-vy / w, -0.5 * L), 0.5 * L)
+        cy = min(max(vx / w - 0.5 * side * B, -0.5 * b), 0.5 * b)
+        e = rut_offset(vx, vy, w, cx, cy, 0.0, 1.0, side, B)
+        lo, hi = min(lo, e), max(hi, e)
+    return lo, hi
+
+
+@inline
+def _ramp(s):
+    return s if s > 0.0 else 0.0
+
+
+@inline
+def band_overlap(e, lo, hi, b):
+    """Width (m) of a strip of width ``b`` at offset ``e`` that lies in the band ``[lo, hi]`` (m)."""
+    h = 0.5 * b
+    return _ramp(e + h - lo) - _ramp(e + h - hi) - _ramp(e - h - lo) + _ramp(e - h - hi)
+
+
+@inline
+def _ramp_integral(s):
+    return 0.5 * s * s if s > 0.0 else 0.0
+
+
+@inline
+def segment_cover(ea, eb, lo, hi, b):
+    """Covered fraction of a strip of width ``b`` whose offset runs linearly from ``ea`` to ``eb`` (m), band ``[lo, hi]``.
+
+    The mean of `band_overlap` over the segment, exact (the overlap is piecewise linear in ``e``), so the
+    cover is continuously differentiable in the offsets.
+    """
+    d = eb - ea
+    if abs(d) <= _FLAT * b:
+        return band_overlap(0.5 * (ea + eb), lo, hi, b) / b
+    h = 0.5 * b
+    q = (_ramp_integral(eb + h - lo) - _ramp_integral(ea + h - lo) - _ramp_integral(eb + h - hi)
+         + _ramp_integral(ea + h - hi) - _ramp_integral(eb - h - lo) + _ramp_integral(ea - h - lo)
+         + _ramp_integral(eb - h - hi) - _ramp_integral(ea - h - hi))
+    return q / (d * b)
+
+
+@inline
+def band_cover(vx, vy, w, dx, dy, fx, fy, side, B, L, b, lo, hi):
+    """Covered fraction (0 to 1) of a following track of length ``L`` and width ``b`` (m) by the band ``[lo, hi]``.
+
+    The following track's centre line runs from ``(dx, dy) - L/2 (fx, fy)`` to ``(dx, dy) + L/2 (fx, fy)``
+    in the leading unit's axes ((fx, fy) its forward unit vector, its lateral one ``(-fy, fx)``; the track
+    ``side B / 2`` to the side). Its offsets from the leading track's path (`rut_offset`, the leading unit
+    at (vx, vy, w)) at `RUT_SEGMENTS` + 1 points, linear between them; the fraction averaged over the
+    length with `segment_cover`.
+    """
+    total = 0.0
+    ea = rut_offset(vx, vy, w, dx - 0.5 * L * fx, dy - 0.5 * L * fy, -fy, fx, side, B)
+    for k in range(1, RUT_SEGMENTS + 1):
+        s = (k / RUT_SEGMENTS - 0.5) * L
+        eb = rut_offset(vx, vy, w, dx + s * fx, dy + s * fy, -fy, fx, side, B)
+        total += segment_cover(ea, eb, lo, hi, b)
+        ea = eb
+    return min(max(total / RUT_SEGMENTS, 0.0), 1.0)

@@ -159,6 +159,24 @@ def firm_sum_x2(L, n):
 
 
 @inline
+def wheel_weights(m, g, L, n, B, side, k):
+    """Road wheel k (0-based, from the front) of ``n`` per side of track ``side``: its position x (m) and its
+    normal load's constant part and derivatives in Mx and My, ``(x, m g / (2 n), side / (n B),
+    x / (2 sum x^2))`` (paper (16)-(20); `firm_wheel_load` is their sum at (Mx, My))."""
+    x = 0.5 * L - k * L / (n - 1.0)
+    return x, m * g / (2.0 * n), side / (n * B), x / (2.0 * firm_sum_x2(L, n))
+
+
+@inline
+def add_wheel(a, n0, nx, ny, fx, fy, mz):
+    """The affine forces ``a`` (9 numbers, AF_* layout) plus one road wheel's force per unit load
+    (fx, fy, mz) times its load weights (n0, nx, ny) of `wheel_weights`."""
+    return (a[AF_FX] + n0 * fx, a[AF_FY] + n0 * fy, a[AF_MZ] + n0 * mz,
+            a[AF_FX_MX] + nx * fx, a[AF_FY_MX] + nx * fy, a[AF_MZ_MX] + nx * mz,
+            a[AF_FX_MY] + ny * fx, a[AF_FY_MY] + ny * fy, a[AF_MZ_MY] + ny * mz)
+
+
+@inline
 def firm_wheel_load(m, g, L, n, B, Mx, My, side, k):
     """Normal load (N) under road wheel k (0-based, from the front) of track ``side`` (+1 left, -1 right)."""
     x = 0.5 * L - k * L / (n - 1.0)
@@ -235,29 +253,13 @@ def track_forces_affine(kind, m, g, L, n, B, c_lat, c_lon, eps, vx, vy, w, side)
     y = 0.5 * B * side
     lon = sat(vx - w * y, eps)
     if kind == 0:
-        a0 = a1 = a2 = 0.0
-        b0 = b1 = b2 = 0.0
-        d0 = d1 = d2 = 0.0
-        nn = int(n + 0.5)
-        n0 = m * g / (2.0 * n)
-        nx = side / (n * B)
-        s2 = 2.0 * firm_sum_x2(L, n)
-        for k in range(nn):
-            x = 0.5 * L - k * L / (n - 1.0)
-            ny = x / s2
+        acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        for k in range(int(n + 0.5)):
+            x, n0, nx, ny = wheel_weights(m, g, L, n, B, side, k)
             ly = -c_lat * sat(vy + w * x, eps)  # lateral force per unit load
             lx = -c_lon * lon
-            lz = x * ly - y * lx
-            a0 += n0 * lx
-            a1 += n0 * ly
-            a2 += n0 * lz
-            b0 += nx * lx
-            b1 += nx * ly
-            b2 += nx * lz
-            d0 += ny * lx
-            d1 += ny * ly
-            d2 += ny * lz
-        return a0, a1, a2, b0, b1, b2, d0, d1, d2
+            acc = add_wheel(acc, n0, nx, ny, lx, ly, x * ly - y * lx)
+        return acc
     i0, i1, i2 = sign_moments(vy, w, eps, -0.5 * L, 0.5 * L)
     # p0 = m g/(2L) + side Mx/(L B), p1 = 6 My / L^3
     q0 = m * g / (2.0 * L)

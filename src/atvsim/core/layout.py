@@ -161,6 +161,11 @@ PARAMS = Layout("params", "params", "the flat model parameter array p (SI units)
     _s("BULLDOZING_SLOPE2", "1", "the same for the rear unit"),
     _s("WALL1", "1", "bulldozing resistance of a front track's side wall at the static load over that load (0: off)"),
     _s("WALL2", "1", "the same for the rear unit (WALL1 + unit)"),
+    Note("bulldozing in a rut (only the layer below the rut's depth is pushed), front then rear, RUT_UNIT_STRIDE apart"),
+    _s("BULLDOZING_RUT_R0_1", "N", "bulldozing resistance of one front track fully in a rut at its static load"),
+    _s("BULLDOZING_RUT_SLOPE1", "1", "its derivative with respect to the track load at the static load"),
+    _s("BULLDOZING_RUT_R0_2", "N", "the same for a rear track"),
+    _s("BULLDOZING_RUT_SLOPE2", "1", "its derivative with respect to the track load at the static load"),
     Mark("MODEL_SIZE", "length of the full flat model parameter array"),
 ))
 

@@ -82,7 +82,12 @@ BULLDOZING_R0_2 = 56  #: the same for the rear unit, N
 BULLDOZING_SLOPE2 = 57  #: the same for the rear unit, 1
 WALL1 = 58  #: bulldozing resistance of a front track's side wall at the static load over that load (0: off), 1
 WALL2 = 59  #: the same for the rear unit (WALL1 + unit), 1
-MODEL_SIZE = 60  #: length of the full flat model parameter array
+# bulldozing in a rut (only the layer below the rut's depth is pushed), front then rear, RUT_UNIT_STRIDE apart
+BULLDOZING_RUT_R0_1 = 60  #: bulldozing resistance of one front track fully in a rut at its static load, N
+BULLDOZING_RUT_SLOPE1 = 61  #: its derivative with respect to the track load at the static load, 1
+BULLDOZING_RUT_R0_2 = 62  #: the same for a rear track, N
+BULLDOZING_RUT_SLOPE2 = 63  #: its derivative with respect to the track load at the static load, 1
+MODEL_SIZE = 64  #: length of the full flat model parameter array
 # </generated layout params>
 
 #: offsets between the front and rear blocks of the soil track geometry, the ruts and the belts

@@ -64,8 +64,8 @@ import math
 from ._jit import inline, stack_array
 from .compaction import (bekker_modulus, compaction_affine_from, compaction_linearised, compaction_resistance,
                          sinkage, track_compaction_affine)
-from .ground import (AF_FX, AF_FX_MX, AF_FX_MY, AF_FY, AF_FY_MX, AF_FY_MY, AF_MZ, AF_MZ_MX, AF_MZ_MY, firm_sum_x2,
-                     firm_wheel_load)
+from .ground import (AF_FX, AF_FX_MX, AF_FX_MY, AF_FY, AF_FY_MX, AF_FY_MY, AF_MZ, AF_MZ_MX, AF_MZ_MY, add_wheel,
+                     firm_wheel_load, wheel_weights)
 from .quadrature import MAX_ORDER, RULE_S, RULE_W, contact_rule, gauss_legendre, order_rule, rule_tables
 
 #: Load model: uniform along each track (lateral transfer only).
@@ -422,32 +422,16 @@ def track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tanphi, K, vt, vx, 
     gx, gy, gz, hx, hy, hz = shear_moments(mode, L, vt, vx, vy, w, y, K, s, ws)
     bc = b * c
     if pressure == PRESSURE_ROAD_WHEELS:
-        a0, a1, a2 = bc * gx, bc * gy, bc * gz
-        b0 = b1 = b2 = d0 = d1 = d2 = 0.0
-        nn = int(nw + 0.5)
-        sg = 1.0 if vt >= 0.0 else -1.0
-        xe = 0.5 * L * sg
+        acc = (bc * gx, bc * gy, bc * gz, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        xe = 0.5 * L * (1.0 if vt >= 0.0 else -1.0)
         ux = vx - w * y - vt
-        n0 = m * g / (2.0 * nw)
-        nx = side / (nw * B)
-        s2 = 2.0 * firm_sum_x2(L, nw)
-        for k in range(nn):
-            x = 0.5 * L - k * L / (nw - 1.0)
+        for k in range(int(nw + 0.5)):
+            x, n0, nx, ny = wheel_weights(m, g, L, nw, B, side, k)
             ex, ey = shear_point(mode, vt, ux, vy, w, y, xe, x, K)
             ex *= tanphi
             ey *= tanphi
-            ez = x * ey - y * ex
-            ny = x / s2
-            a0 += n0 * ex
-            a1 += n0 * ey
-            a2 += n0 * ez
-            b0 += nx * ex
-            b1 += nx * ey
-            b2 += nx * ez
-            d0 += ny * ex
-            d1 += ny * ey
-            d2 += ny * ez
-        return a0, a1, a2, b0, b1, b2, d0, d1, d2
+            acc = add_wheel(acc, n0, nx, ny, ex, ey, x * ey - y * ex)
+        return acc
     p0 = m * g / (2.0 * L)
     f0 = bc + p0 * tanphi
     qx = tanphi * side / (L * B)

@@ -80,10 +80,10 @@ def track_cover(p, unit, side, v1x, v1y, w1, alpha):
     """Covered fraction (0 to 1) of the width of track ``side`` of ``unit`` by a rut.
 
     ``SOIL_RUTS`` 0: 0 (fresh soil). A later pass (2): 1 (the vehicle retraces its ruts). First pass
-    (1): 0 for the front unit; for the rear unit the overlap of its track with the front track's path
-    from the current motion (`atvsim.core.compaction.rut_offset` with the front unit's velocity
-    (v1x, v1y) (m/s) and yaw rate w1 (rad/s), the articulation angle ``alpha`` (rad), and
-    `atvsim.core.compaction.strip_cover`); 0 when the front unit does not move forward.
+    (1): 0 for the front unit; for the rear unit the share of its track in the band the front track's
+    footprint sweeps in the current motion (`atvsim.core.compaction.swept_band`, `band_cover`: the
+    front unit's velocity (v1x, v1y) (m/s) and yaw rate w1 (rad/s), the articulation angle ``alpha``
+    (rad)); 0 when the front unit does not move forward.
     """
     ruts = p[P.SOIL_RUTS]
     if ruts == 0.0:
@@ -93,9 +93,10 @@ def track_cover(p, unit, side, v1x, v1y, w1, alpha):
     if unit == 0 or v1x <= 0.0:
         return 0.0
     ca, sa = math.cos(alpha), math.sin(alpha)
-    L2H = p[P.L2H]
-    e = C.rut_offset(v1x, v1y, w1, -p[P.L1H] - L2H * ca, L2H * sa, sa, ca, side, p[P.B])
-    return C.strip_cover(e, p[P.TRACK_WIDTH1], p[P.TRACK_WIDTH2])
+    L2H, B = p[P.L2H], p[P.B]
+    lo, hi = C.swept_band(v1x, v1y, w1, p[P.L1], p[P.TRACK_WIDTH1], side, B)
+    return C.band_cover(v1x, v1y, w1, -p[P.L1H] - L2H * ca, L2H * sa, ca, -sa, side, B, p[P.L2], p[P.TRACK_WIDTH2],
+                        lo, hi)
 
 
 @inline
@@ -118,12 +119,34 @@ def unit_strength(p, unit):
 
 
 @inline
-def unit_resistance(p, unit, cover):
-    """Compaction (the fraction ``cover`` of the width in a rut, `unit_compaction`) plus bulldozing resistance of
-    one of ``unit``'s tracks at the static load (N) and its load slope (-)."""
-    rc, rp = unit_compaction(p, unit, cover)
+def unit_bulldozing(p, unit, cover):
+    """Bulldozing resistance of one of ``unit``'s tracks at the static load (N) and its load slope (-), the
+    fraction ``cover`` of its width in a rut pushing only the layer below the rut (`atvsim.core.belt.
+    bulldozing_linearised` with the rut depth); (0, 0) unless bulldozing is on."""
     r = unit * P.BELT_UNIT_STRIDE
-    return rc + p[r + P.BULLDOZING_R0_1], rp + p[r + P.BULLDOZING_SLOPE1]
+    rb, rbp = p[r + P.BULLDOZING_R0_1], p[r + P.BULLDOZING_SLOPE1]
+    if cover != 0.0:
+        q = unit * P.RUT_UNIT_STRIDE
+        rb += cover * (p[q + P.BULLDOZING_RUT_R0_1] - rb)
+        rbp += cover * (p[q + P.BULLDOZING_RUT_SLOPE1] - rbp)
+    return rb, rbp
+
+
+@inline
+def unit_resistance(p, unit, cover):
+    """Compaction (`unit_compaction`) plus bulldozing (`unit_bulldozing`) resistance of one of ``unit``'s
+    tracks, the fraction ``cover`` of its width in a rut, at the static load (N) and its load slope (-)."""
+    rc, rp = unit_compaction(p, unit, cover)
+    rb, rbp = unit_bulldozing(p, unit, cover)
+    return rc + rb, rp + rbp
+
+
+@inline
+def shear_setup(p):
+    """What the shear law of every track reads from ``p``: (pressure model, shear form, Gauss nodes, weights,
+    normal gravity (m/s^2), gauge B (m), regularisation speed (m/s), K (m))."""
+    s, ws = T.order_rule(int(p[P.SOIL_ORDER]))
+    return int(p[P.SOIL_PRESSURE]), int(p[P.SOIL_SHEAR]), s, ws, normal_gravity(p), p[P.B], p[P.EPS], p[P.SOIL_K]
 
 
 @inline
@@ -168,12 +191,8 @@ def soil_basis(p, unit, vx, vy, w, vtl, vtr, cl, cr, out, o, ot):
         the right track's.
     """
     m, L, nw, b, _, _, _, _ = soil_unit(p, unit)
-    pressure = int(p[P.SOIL_PRESSURE])
-    mode = int(p[P.SOIL_SHEAR])
-    s, ws = T.order_rule(int(p[P.SOIL_ORDER]))
-    g, B, eps = normal_gravity(p), p[P.B], p[P.EPS]
+    pressure, mode, s, ws, g, B, eps, K = shear_setup(p)
     c, tp = unit_strength(p, unit)
-    K = p[P.SOIL_K]
     a = T.track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tp, K, vtl, vx, vy, w, 1.0, s, ws)
     d = T.track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tp, K, vtr, vx, vy, w, -1.0, s, ws)
     rc0, rcp = unit_resistance(p, unit, cl)
@@ -246,13 +265,10 @@ def soil_track(p, unit, vx, vy, w, vt, side, Mx, My, cover):
     """
     m, L, nw, b, _, _, _, _ = soil_unit(p, unit)
     rc0, rcp = unit_compaction(p, unit, cover)
-    rt0, rtp = unit_resistance(p, unit, cover)
-    pressure = int(p[P.SOIL_PRESSURE])
-    mode = int(p[P.SOIL_SHEAR])
-    s, ws = T.order_rule(int(p[P.SOIL_ORDER]))
-    g, B, eps = normal_gravity(p), p[P.B], p[P.EPS]
+    rb0, rbp = unit_bulldozing(p, unit, cover)
+    rt0, rtp = rc0 + rb0, rcp + rbp
+    pressure, mode, s, ws, g, B, eps, K = shear_setup(p)
     c, tp = unit_strength(p, unit)
-    K = p[P.SOIL_K]
     a = T.track_shear_affine(pressure, mode, m, g, L, nw, B, b, c, tp, K, vt, vx, vy, w, side, s, ws)
     fx, fy, mz = T.apply_affine(a, Mx, My)
     cc = C.compaction_affine_from(rt0, rtp, B, eps, vx, w, side)

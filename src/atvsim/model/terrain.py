@@ -417,7 +417,8 @@ class SoilGround(Terrain, key="soil"):
             self._pack_ruts(p, vehicle, gn)
 
     def _pack_ruts(self, p: np.ndarray, vehicle: Vehicle, gn: float) -> None:
-        """The compaction linearisations of soil memory: each unit's fresh soil and full rut (`atvsim.core.compaction`)."""
+        """The linearisations of soil memory: each unit's compaction on fresh soil and in a full rut
+        (`atvsim.core.compaction`), and with bulldozing on its bulldozing in a full rut (`atvsim.core.belt`)."""
         si = self.soil.si()
         for unit, role in enumerate(("front", "rear")):
             u = getattr(vehicle, role)
@@ -430,6 +431,9 @@ class SoilGround(Terrain, key="soil"):
             rc, rp, _ = cc.rut_compaction(W0, L, b, si.k_c, si.k_phi, si.n, si.k_u, pm, zm, 1.0, nw)
             r = unit * P.RUT_UNIT_STRIDE
             p[r + P.COMPACTION_RUT_R0_1], p[r + P.COMPACTION_RUT_SLOPE1] = rc, rp
+            if self.bulldozing:  # in the rut only the layer below its depth zm is pushed ahead
+                p[r + P.BULLDOZING_RUT_R0_1], p[r + P.BULLDOZING_RUT_SLOPE1] = cb.bulldozing_linearised(
+                    W0, L, b, si.k_c, si.k_phi, si.n, si.c, si.tan_phi, si.unit_weight, zm)
 
     def to_dict(self) -> dict[str, Any]:
         """The terrain as a dict in the TOML layout: the soil by name if it is a shipped one, else a table."""
