@@ -111,6 +111,8 @@ def belt(out: Output, ws: Workspace) -> None:
     out.num("bv206.bulldozing", _g3(1e-3 * bv.bulldozing_resistance_N))
     out.num("bv206.dp_off", _g3(1e-3 * (bv.drawbar_pull_N + bv.bulldozing_resistance_N)))
     out.num("bv206.dp_on", _g3(1e-3 * bv.drawbar_pull_N))
+    bv206 = atvsim.preset("bv206-class")
+    out.num("bv206.dp_on_pct", 100 * bv.drawbar_pull_N / ((bv206.m1 + bv206.m2) * 9.80665), ".0f")
     # Coduto's fit of N_gamma against Kumbhojkar's values of Terzaghi's table (Das, Table 3.1), as the test
     import math
 
