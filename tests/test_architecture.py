@@ -42,3 +42,31 @@ def test_package_is_typed():
     import atvsim
 
     assert (Path(atvsim.__file__).parent / "py.typed").exists()
+
+
+#: The size rules of the project's guide: modules under 600 lines, functions under 100.
+MAX_MODULE_LINES, MAX_FUNCTION_LINES = 600, 100
+
+
+def _sizes():
+    import ast
+
+    modules, functions = {}, {}
+    for path in sorted((ROOT / "src" / "atvsim").rglob("*.py")):
+        text = path.read_text(encoding="utf-8")
+        rel = str(path.relative_to(ROOT))
+        modules[rel] = text.count("\n") + (not text.endswith("\n"))
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                functions[f"{rel}:{node.lineno} {node.name}"] = node.end_lineno - node.lineno + 1
+    return modules, functions
+
+
+def test_modules_and_functions_stay_under_their_size_limits():
+    modules, functions = _sizes()
+    assert len(modules) > 50 and len(functions) > 500  # the scan found the package
+    assert max(functions.values()) > 50  # and measures function bodies, not signatures
+    big = {k: n for k, n in modules.items() if n > MAX_MODULE_LINES}
+    long = {k: n for k, n in functions.items() if n > MAX_FUNCTION_LINES}
+    assert not big, f"modules over {MAX_MODULE_LINES} lines: {big}"
+    assert not long, f"functions over {MAX_FUNCTION_LINES} lines: {long}"

@@ -335,7 +335,7 @@ def test_python_and_compiled_paths_give_the_same_inputs_bit_for_bit(drive, steer
         assert C.eval_rhs(p, c, float(t), x, xe, u, z, dx)
         ev = np.full(C.N_EVENTS, np.nan)
         ce.event_values(p, c, float(t), xe, u, z, ev)  # compiled
-        ev_py = [C.event_value(p, c, k, float(t), xe, u, z) for k in range(C.N_EVENTS)]
+        ev_py = [ce.event_value(p, c, k, float(t), xe, u, z) for k in range(C.N_EVENTS)]
         assert np.array_equal(ev, ev_py)
         # the events written out by hand
         assert ev[C.EVENT_ARTICULATION_LIMIT] == 0.6 - abs(xe[S.ALPHA])

@@ -520,18 +520,6 @@ def soil_outputs(p, c, xe, u, z, out, o):
 
 
 @inline
-def event_value(p, c, k, t, xe, u, z):
-    """Value of event ``k`` (crosses zero at the event)."""
-    if k == EVENT_LIFT_OFF:
-        return load_margin(p, c, xe, u, z) - c[EV_LIFT_THRESHOLD]
-    if k == EVENT_ARTICULATION_LIMIT:
-        return c[EV_ART_LIMIT] - abs(xe[S.ALPHA])
-    if t < c[EV_STALL_AFTER]:
-        return 1.0
-    return xe[S.V1X] - c[EV_STALL_SPEED]
-
-
-@inline
 def drive_outputs(p, c, t, xe, u, z, out, o):
     """Write the drive's own outputs (``c[DRIVE_N_OUTPUTS]`` of them) into ``out[o:]``.
 
@@ -562,12 +550,6 @@ def steer_outputs(p, c, t, xe, u, z, out, o):
         if int(c[AS.PF_ACTUATOR]) == AS.PF_HYDRAULIC:
             AS.hydraulic_outputs(c, xe.real, AS.valve_opening(c, xe[S.ALPHA].real, 0.0, aref), u[S.STEER_MOMENT], out,
                                  o + AS.N_PATH_OUTPUTS)
-
-
-@inline
-def event_active(c, k):
-    """Whether event ``k`` is switched on in the control array."""
-    return c[EVENT_BASE[k] + EVENT_ON] > 0.5
 
 
 # ------------------------------------------------------------------ compiled entry points for Python callers

@@ -27,8 +27,8 @@ from __future__ import annotations
 import math
 
 from . import controls as C
-from .controls import event_active
 from . import runinfo as R
+from . import state as S
 from ._jit import inline, jit
 from .steppers import dense_eval, evaluate
 
@@ -39,6 +39,24 @@ REC_TIME = 1  #: time of the event, s
 REC_TERMINAL = 2  #: 1 if the event stopped the run
 N_RECORD = 3  #: columns of ev_out
 # </generated layout event_record>
+
+
+@inline
+def event_active(c, k):
+    """Whether event ``k`` is switched on in the control array."""
+    return c[C.EVENT_BASE[k] + C.EVENT_ON] > 0.5
+
+
+@inline
+def event_value(p, c, k, t, xe, u, z):
+    """Value of event ``k`` (crosses zero at the event)."""
+    if k == C.EVENT_LIFT_OFF:
+        return C.load_margin(p, c, xe, u, z) - c[C.EV_LIFT_THRESHOLD]
+    if k == C.EVENT_ARTICULATION_LIMIT:
+        return c[C.EV_ART_LIMIT] - abs(xe[S.ALPHA])
+    if t < c[C.EV_STALL_AFTER]:
+        return 1.0
+    return xe[S.V1X] - c[C.EV_STALL_SPEED]
 
 
 @inline
@@ -86,7 +104,7 @@ def event_values(p, c, t, xe, u, z, g):
     """Every active event's value at time ``t`` from a solved evaluation (inactive: left alone)."""
     for k in range(C.N_EVENTS):
         if event_active(c, k):
-            g[k] = C.event_value(p, c, k, t, xe, u, z)
+            g[k] = event_value(p, c, k, t, xe, u, z)
 
 
 @inline
@@ -138,7 +156,7 @@ def locate(p, c, k, dense, t, h, t_stop, ga, gb, direction, y, xe, u, z, f, ws, 
         dense_eval(dense, sm, y)
         tm = t + sm * h
         evaluate(p, c, tm, t_stop, y, xe, u, z, f, ws, info)
-        gm = C.event_value(p, c, k, tm, xe, u, z)
+        gm = event_value(p, c, k, tm, xe, u, z)
         if crossed(ga, gm, direction):
             sb, gb = sm, gm
             if side == -1:

@@ -466,7 +466,7 @@ class Model:
         xe, u, z, _ = self.solve(t, x)
         out = np.full(C.N_EVENTS, np.nan)
         ce.event_values(self.params, self.controls, float(t), xe, u, z, out)
-        if not self.compiled and C.event_active(self.controls, C.EVENT_LIFT_OFF):
+        if not self.compiled and ce.event_active(self.controls, C.EVENT_LIFT_OFF):
             table = self.output_table(np.array([float(t)]), np.asarray(x, dtype=float).reshape(1, -1))
             margin = table["outputs"][0, co.OUTPUT_NAMES.index("load_margin")]
             out[C.EVENT_LIFT_OFF] = margin - self.controls[C.EV_LIFT_THRESHOLD]

@@ -2,7 +2,7 @@
 
 Each event is a frozen, keyword-only dataclass that describes its condition
 and packs it into the control array; its value is computed only by the
-compiled core (``atvsim.core.controls.event_value``), for every integration
+compiled core (``atvsim.core.events.event_value``), for every integration
 method alike.
 
 The rule (the same for every method, ``atvsim.core.events``): an event's
