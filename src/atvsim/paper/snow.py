@@ -20,7 +20,7 @@ Every number is at a point of the grids (`SLIPS`, `alphas`): nothing is interpol
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -82,26 +82,27 @@ def drawbar_data(vehicles: Sequence[str] | None = None, soils: Sequence[str] | N
     Besides `atvsim.analysis.drawbar.COLUMNS`: ``vehicle``, ``soil``, ``ruts``, ``weight_N`` and ``note``
     (the curve's warnings, e.g. a sinkage beyond the track width, joined by `NOTE_SEPARATOR`).
     """
-    frames = []
-    for vname, veh in _vehicles(vehicles):
-        for soil in soils or SOILS:
-            for ruts in RUTS:
-                df = drawbar_curve(veh, soil, list(SLIPS), ruts=ruts)
-                note = NOTE_SEPARATOR.join(df.attrs.get("notes", ()))
-                df = df.assign(weight_N=_weight(veh), note=note)
-                for k, (col, val) in enumerate((("vehicle", vname), ("soil", soil), ("ruts", ruts))):
-                    df.insert(k, col, val)
-                frames.append(df)
-    return pd.concat(frames, ignore_index=True)
+    def run(vname: str, veh: Vehicle, soil: str, ruts: str) -> pd.DataFrame:
+        df = drawbar_curve(veh, soil, list(SLIPS), ruts=ruts)
+        return df.assign(weight_N=_weight(veh), note=NOTE_SEPARATOR.join(df.attrs.get("notes", ())))
+
+    return _per_case(vehicles, soils, run)
 
 
 def turns_data(vehicles: Sequence[str] | None = None, soils: Sequence[str] | None = None) -> pd.DataFrame:
     """Steady turns at `SPEED` over `alphas` with equal belt speeds (`steady_sweep`) per vehicle, soil and `RUTS`."""
+    return _per_case(vehicles, soils, lambda vname, veh, soil, ruts: steady_sweep(
+        veh, SoilGround(soil=soil, ruts=ruts), alphas(vname), [SPEED], rule=RULE))
+
+
+def _per_case(vehicles: Sequence[str] | None, soils: Sequence[str] | None,
+              run: Callable[[str, Vehicle, str, str], pd.DataFrame]) -> pd.DataFrame:
+    """``run(preset name, vehicle, soil, ruts)`` per vehicle, soil and `RUTS`, labelled with those three columns, in one table."""
     frames = []
     for vname, veh in _vehicles(vehicles):
         for soil in soils or SOILS:
             for ruts in RUTS:
-                df = steady_sweep(veh, SoilGround(soil=soil, ruts=ruts), alphas(vname), [SPEED], rule=RULE)
+                df = run(vname, veh, soil, ruts)
                 for k, (col, val) in enumerate((("vehicle", vname), ("soil", soil), ("ruts", ruts))):
                     df.insert(k, col, val)
                 frames.append(df)
