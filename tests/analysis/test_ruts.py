@@ -251,6 +251,24 @@ def test_no_slip_turn_cover_is_the_share_in_the_swept_annulus(alpha, widths):
         assert td.track_cover(p, 1, 1.0, w * R1, 0.0, w, alpha) > strips
 
 
+@pytest.mark.parametrize("alpha", [0.2, 0.5, 0.8])
+@pytest.mark.parametrize("widths", [(0.10, 0.10), (0.12, 0.08)])
+def test_short_footprints_turn_cover_is_the_strip_closed_form(alpha, widths):
+    """With footprints short against the turn (L1, L2 -> 0) the front rut is a strip of the track width on the
+    circle of radius R1 - B/2 and the rear track's centre runs on R2 - B/2 (no-slip turn): the cover is the
+    overlap of two strips offset by R1 - R2, ``(min(b1/2, e + b2/2) - max(-b1/2, e - b2/2)) / b2``."""
+    veh, p = _params(*widths)
+    p[P.L1] = p[P.L2] = 1e-5
+    R1, R2 = steady_radii(alpha, veh.L1H, veh.L2H)
+    e = R1 - R2
+    b1, b2 = widths
+    strips = max(min(b1 / 2, e + b2 / 2) - max(-b1 / 2, e - b2 / 2), 0.0) / b2
+    w = 0.4
+    assert 0.0 < strips < 1.0 or alpha == 0.2
+    for side in (1.0, -1.0):
+        assert td.track_cover(p, 1, side, w * R1, 0.0, w, alpha) == pytest.approx(strips, abs=1e-4)
+
+
 def test_turn_cover_with_side_slip_from_the_turn_centre():
     veh, p = _params(0.11, 0.09)
     v1x, v1y, w, alpha = 1.1, -0.15, 0.35, 0.3
