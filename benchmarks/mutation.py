@@ -367,9 +367,10 @@ MUTATIONS: list[Mutation] = [
       _t("model/test_drivers.py", "test_thrust_split_by_hand"), F_DRIVERS),
     # ------------------------------------------------------------------ events: values (core/controls.py), packing
     M("E3", "events", "model/events.py", "    speed: float = 0.01\n", "    speed: float = 0.05\n", DEFAULTS, F_EVENTS),
-    M("E4", "events", "core/controls.py", "return c[EV_ART_LIMIT] - abs(xe[S.ALPHA])", "return c[EV_ART_LIMIT] - xe[S.ALPHA]",
+    M("E4", "events", "core/events.py", "return c[C.EV_ART_LIMIT] - abs(xe[S.ALPHA])",
+      "return c[C.EV_ART_LIMIT] - xe[S.ALPHA]",
       _t("model/test_drivers.py", "test_articulation_limit_on_the_negative_side[LSODA]") + BITWISE, F_EVENTS),
-    M("E5", "events", "core/controls.py", "    if t < c[EV_STALL_AFTER]:\n", "    if t < 0.0:\n",
+    M("E5", "events", "core/events.py", "    if t < c[C.EV_STALL_AFTER]:\n", "    if t < 0.0:\n",
       _t("model/test_drivers.py", "test_stall_waits_for_its_delay[LSODA]") + BITWISE, F_EVENTS),
     M("E6", "events", "core/events.py", "return C.load_margin(p, c, xe, u, z) - c[C.EV_LIFT_THRESHOLD]",
       "return C.load_margin(p, c, xe, u, z) + c[C.EV_LIFT_THRESHOLD]", BITWISE, F_EVENTS),
