@@ -814,8 +814,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--resume", action="store_true", help="skip the mutations already in --log")
     ap.add_argument("--retry", action="store_true", help="with --resume: run again those that survived or timed out")
     ap.add_argument("--report", type=Path, metavar="LOG", help="print the score of a log and stop")
+    ap.add_argument("--timeout", type=float, default=TEST_TIMEOUT,
+                    help=f"per-test timeout, s (default {TEST_TIMEOUT}; more on a loaded machine: the uncompiled "
+                         "baselines of the simulation tests take minutes)")
     ap.add_argument("--first-stage-only", action="store_true", help="no second stage for survivors")
     args = ap.parse_args(argv)
+    globals()["TEST_TIMEOUT"] = args.timeout
 
     check_all(MUTATIONS)
     if args.report:
