@@ -277,7 +277,10 @@ def test_turn_cover_with_side_slip_from_the_turn_centre():
         assert got == pytest.approx(_area_share(p, veh, side, v1x, v1y, w, alpha), abs=AREA_TOLERANCE)
 
 
-@pytest.mark.parametrize("motion", [(1.0, 0.0, 0.4), (1.1, -0.15, 0.35), (0.8, 0.2, -0.6), (1.0, 0.05, 0.0)])
+# the last two: a tight turn whose centre lies within the left track's width (0.25 m to the left of the
+# unit's centre, the left track's centre line at 0.225 m), so that the footprint's nearest point to it is inside
+@pytest.mark.parametrize("motion", [(1.0, 0.0, 0.4), (1.1, -0.15, 0.35), (0.8, 0.2, -0.6), (1.0, 0.05, 0.0),
+                                    (0.1, 0.0, 0.4), (0.1, 0.02, 0.4)])
 def test_swept_band_is_the_footprints_radial_extent(motion):
     vx, vy, w = motion
     L, b, B = 0.6, 0.1, 0.45
