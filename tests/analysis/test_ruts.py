@@ -302,7 +302,10 @@ def test_swept_band_is_the_footprints_radial_extent(motion):
 
 def test_segment_cover_is_the_mean_overlap():
     lo, hi, b = -0.06, 0.05, 0.09
-    for ea, eb in ((-0.1, 0.12), (0.02, 0.021), (0.03, 0.03), (0.2, -0.2), (0.0, 1e-10)):
+    # the flat segments (ea = eb, within 1e-7 b) take the strip at one offset: inside, across an edge, beyond
+    # either edge of the band
+    for ea, eb in ((-0.1, 0.12), (0.02, 0.021), (0.03, 0.03), (0.2, -0.2), (0.0, 1e-10), (0.2, 0.2), (-0.2, -0.2),
+                   (0.09, 0.09), (-0.1, -0.1)):
         s = (np.arange(200001) + 0.5) / 200001
         e = ea + s * (eb - ea)
         mean = np.mean(np.clip(np.minimum(hi, e + b / 2) - np.maximum(lo, e - b / 2), 0.0, None)) / b
