@@ -49,14 +49,16 @@ Usage::
     python benchmarks/mutation.py --area events
     python benchmarks/mutation.py --report /tmp/mut.jsonl     # the score of a log
 
-A full run takes about an hour on two shared cores (run it under ``nice -n 10``); each mutation
+A full run takes one to two hours on two shared cores (run it under ``nice -n 10``; 1 h 50 min on 2026-12-22
+with the uncompiled baselines of the simulation tests taking 3-13 min each on the loaded machine); each mutation
 costs 2-10 s uncompiled, 30-60 s when its first stage needs numba, 1-2 min more for a survivor's
 second stage.
 
-Score (2026-12-14, main at 828382b merged, ``--report`` of the logs joined): 177 mutations, one of
-them equivalent (A11, not run); of the other 176, 175 are killed and none times out; the survivor,
-P15 (the paper formulation's load terms switched by its centrifugal flag instead of its centrifugal-
-loads flag), needs a run with only one of the two departures on: 99.4 %.
+Score (2026-12-22, ``--report`` of the logs joined, four processes over disjoint parts of the list with
+``--timeout 900`` on a loaded machine): 201 mutations, one of them equivalent (A11, not run); of the
+other 200, 199 are killed and none times out; the survivor, P15 (the paper formulation's load terms
+switched by its centrifugal flag instead of its centrifugal-loads flag), needs a run with only one of
+the two departures on: 99.5 % (2026-12-14: 175 of 176, 99.4 %).
 """
 
 from __future__ import annotations
