@@ -154,14 +154,17 @@ def _memory_compaction(p: np.ndarray, unit: int, W: float, L: float, b: float) -
 def _rut_bulldozing(p: np.ndarray, unit: int, block: tuple[float, ...], W: float, L: float, b: float,
                     si: SoilSI) -> tuple[float, ...]:
     """``block`` (`belt_block`) with the bulldozing of one of ``unit``'s tracks running straight with soil
-    memory: the part in a rut pushes only the layer below the rut's depth (`atvsim.core.terradyn.unit_resistance`)."""
+    memory: the part in a rut pushes only the layer below the rut's depth, by the core's law
+    (`atvsim.core.terradyn.unit_bulldozing`, its slots of ``p`` filled here as `SoilGround` packs them)."""
     cover = td.track_cover(p, unit, 1.0, 1.0, 0.0, 0.0, 0.0)
     if cover == 0.0:
         return block
-    _, zm = td.rut_memory(p, unit)
-    rut, _ = cb.bulldozing_linearised(W, L, b, si.k_c, si.k_phi, si.n, si.c, si.tan_phi, si.unit_weight, zm)
     c, tp, rb, rbp, cw = block
-    return c, tp, rb + cover * (rut - rb), rbp, cw
+    q, r = unit * P.BELT_UNIT_STRIDE, unit * P.RUT_UNIT_STRIDE
+    p[q + P.BULLDOZING_R0_1], p[q + P.BULLDOZING_SLOPE1] = rb, rbp
+    p[r + P.BULLDOZING_RUT_R0_1], p[r + P.BULLDOZING_RUT_SLOPE1] = cb.bulldozing_linearised(
+        W, L, b, si.k_c, si.k_phi, si.n, si.c, si.tan_phi, si.unit_weight, td.rut_memory(p, unit)[1])
+    return c, tp, td.unit_bulldozing(p, unit, cover)[0], rbp, cw
 
 
 def drawbar_curve(
